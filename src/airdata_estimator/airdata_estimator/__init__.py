@@ -1,0 +1,1 @@
+"""airdata_estimator: moving-horizon estimation of wind and aerodynamic coefficients."""

@@ -1,0 +1,42 @@
+# Air-data estimate at one estimator tick (or the simulator's truth, on its truth topic).
+#
+# header.stamp: the time of the sample the estimate refers to.
+# header.frame_id: the frame of the wind vectors below. The estimator publishes wind in
+#   "map" (ENU, REP-103: x east, y north, z up), the velocity of the air mass (where the
+#   air moves TO), as mavros' wind_estimation does. Angles refer to the body frame
+#   "base_link" (FLU); alpha and beta are frame-independent by their definitions below.
+std_msgs/Header header
+
+# True airspeed, the norm of the velocity relative to the air, m/s (seed eq. 4).
+float64 airspeed
+float64 airspeed_variance            # (m/s)^2
+
+# Angle of attack, rad, positive nose up relative to the airflow: atan2(w_r, u_r) in FRD.
+# alpha_aero: from the aerodynamic model, f_z = -K Va^2 (C_L0 + C_Lalpha alpha) (seed eq. 1).
+# alpha_wind: from the wind triangle (seed eq. 2).
+float64 alpha_aero
+float64 alpha_aero_variance          # rad^2
+float64 alpha_wind
+float64 alpha_wind_variance          # rad^2
+
+# Sideslip, rad: asin(v_r / Va) with v_r the body-y (right wing, FRD) relative velocity (seed eq. 3).
+float64 beta
+float64 beta_variance                # rad^2
+
+# Wind, m/s, in header.frame_id: total = steady + turbulent. Covariance row-major 3x3, (m/s)^2.
+geometry_msgs/Vector3 wind
+float64[9] wind_covariance
+geometry_msgs/Vector3 wind_steady
+float64[9] wind_steady_covariance
+geometry_msgs/Vector3 wind_turbulent
+float64[9] wind_turbulent_covariance
+
+# Validity: false where the quantity is not observable or the estimator is not converged;
+# consumers should then not act on it.
+bool airspeed_valid
+bool alpha_valid
+bool beta_valid
+bool wind_valid
+# True while the pitot reading is judged inconsistent (blocked, drifting or missing);
+# airspeed then comes from the aerodynamic model.
+bool pitot_fault

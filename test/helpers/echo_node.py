@@ -1,0 +1,35 @@
+"""Test helper: subscribes airdata_msgs/AirData on `ping`, republishes it on `pong` with
+airspeed + 1 m/s, so a round trip proves the message crossed a process boundary both ways."""
+import rclpy
+from rclpy.executors import ExternalShutdownException
+from rclpy.node import Node
+
+from airdata_msgs.msg import AirData
+
+
+class EchoNode(Node):
+    def __init__(self) -> None:
+        super().__init__("echo_node")
+        self._pub = self.create_publisher(AirData, "pong", 10)
+        self.create_subscription(AirData, "ping", self._on_ping, 10)
+        self.get_logger().info("echo_node ready")
+
+    def _on_ping(self, msg: AirData) -> None:
+        msg.airspeed += 1.0
+        self._pub.publish(msg)
+
+
+def main() -> None:
+    rclpy.init()
+    node = EchoNode()
+    try:
+        rclpy.spin(node)
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    finally:
+        node.destroy_node()
+        rclpy.try_shutdown()
+
+
+if __name__ == "__main__":
+    main()
