@@ -27,6 +27,8 @@ COMMANDS: dict[str, tuple[str, str]] = {
     "test": ("cmd_test", "run every test (package unit tests and test/) with pytest"),
     "demo": ("cmd_demo", "the main job: simulator and estimator live (see README)"),
     "run": ("cmd_run", "run <package> <executable> [args...], as `ros2 run` does"),
+    "simulate": ("uav_sim.cli_simulate", "fly a scenario in the X8 simulator and write a flight log (CSV)"),
+    "trim": ("uav_sim.cli_trim", "the wings-level or climbing trim of an airframe"),
 }
 
 
