@@ -1,0 +1,78 @@
+import math
+
+import pytest
+import yaml
+
+from uav_sim.airframe import AirframeError, available_airframes, load_airframe, write_airframe
+
+
+def test_builtin_airframes_load():
+    assert {"x8", "aerosonde"} <= set(available_airframes())
+    x8 = load_airframe("x8")
+    assert x8.controls.mixing == "elevon" and not x8.controls.has_rudder
+    assert load_airframe("aerosonde").controls.has_rudder
+
+
+def test_x8_K_and_lift_products_match_the_seed():
+    """x8-parameters.md: K = rho S/(2 m) = 0.1366 1/m, K C_L0 ~ 0.0118, K C_Lalpha ~ 0.549."""
+    x8 = load_airframe("x8")
+    assert x8.K == pytest.approx(1.225 * 0.75 / (2 * 3.364))
+    assert x8.K == pytest.approx(0.1366, abs=5e-5)
+    assert x8.K * x8.lift.C_L0 == pytest.approx(0.0118, abs=5e-5)
+    assert x8.K * x8.lift.C_Lalpha == pytest.approx(0.549, abs=5e-4)
+
+
+def _x8_dict():
+    from uav_sim.airframe import AIRFRAME_DIR
+    return yaml.safe_load((AIRFRAME_DIR / "x8.yaml").read_text())
+
+
+def test_unknown_key_is_named(tmp_path):
+    data = _x8_dict()
+    data["lift"]["C_Lalfa"] = 1.0
+    path = tmp_path / "bad.yaml"
+    path.write_text(yaml.safe_dump(data))
+    with pytest.raises(AirframeError, match=r"bad.yaml: unknown key 'lift.C_Lalfa'"):
+        load_airframe(str(path))
+
+
+def test_missing_key_is_named(tmp_path):
+    data = _x8_dict()
+    del data["pitch"]["C_mq"]
+    path = tmp_path / "bad.yaml"
+    path.write_text(yaml.safe_dump(data))
+    with pytest.raises(AirframeError, match=r"missing required key 'pitch.C_mq'"):
+        load_airframe(str(path))
+
+
+def test_missing_propulsion_key_of_its_model_is_named(tmp_path):
+    data = _x8_dict()
+    del data["propulsion"]["k_motor"]
+    path = tmp_path / "bad.yaml"
+    path.write_text(yaml.safe_dump(data))
+    with pytest.raises(AirframeError, match=r"missing required key 'propulsion.k_motor' \(model simple\)"):
+        load_airframe(str(path))
+
+
+@pytest.mark.parametrize("value", ["abc", math.nan, True])
+def test_non_numbers_are_rejected(tmp_path, value):
+    data = _x8_dict()
+    data["mass"] = value
+    path = tmp_path / "bad.yaml"
+    path.write_text(yaml.safe_dump(data))
+    with pytest.raises(AirframeError, match="'mass' must be a finite number"):
+        load_airframe(str(path))
+
+
+def test_unknown_name_and_missing_file():
+    with pytest.raises(AirframeError, match="unknown airframe 'x9'"):
+        load_airframe("x9")
+    with pytest.raises(AirframeError, match="not found"):
+        load_airframe("/nonexistent/plane.yaml")
+
+
+def test_write_and_reload_roundtrip(tmp_path):
+    x8 = load_airframe("x8")
+    path = tmp_path / "copy.yaml"
+    write_airframe(x8, path, header="a copy")
+    assert load_airframe(str(path)) == x8
