@@ -54,16 +54,24 @@ def test_airdata_roundtrip_between_processes(launch, ros):
     echo.assert_clean_exit()
 
 
-@pytest.mark.parametrize("package, executable, topic", [
-    ("uav_sim", "sim_node", "uav_sim/status"),
-    ("airdata_estimator", "estimator_node", "airdata/status"),
-])
-def test_package_node_starts_as_ros2_run_would(launch, ros, package, executable, topic):
+def _status_type():
     from airdata_msgs.msg import EstimatorStatus
+    return EstimatorStatus
 
+
+def _clock_type():
+    from rosgraph_msgs.msg import Clock
+    return Clock
+
+
+@pytest.mark.parametrize("package, executable, topic, msg_type", [
+    ("uav_sim", "sim_node", "/clock", _clock_type),
+    ("airdata_estimator", "estimator_node", "airdata/status", _status_type),
+])
+def test_package_node_starts_as_ros2_run_would(launch, ros, package, executable, topic, msg_type):
     proc = launch.run(package, executable)
     assert proc.cmd[0].endswith(f"install/{package}/lib/{package}/{executable}")
-    ros.wait_for_messages(topic, EstimatorStatus, count=1, timeout=30.0)
+    ros.wait_for_messages(topic, msg_type(), count=1, timeout=30.0)
     assert executable in ros.node_names()
     launch.shutdown()
     proc.assert_clean_exit()
