@@ -29,6 +29,8 @@ COMMANDS: dict[str, tuple[str, str]] = {
     "run": ("cmd_run", "run <package> <executable> [args...], as `ros2 run` does"),
     "simulate": ("uav_sim.cli_simulate", "fly a scenario in the X8 simulator and write a flight log (CSV)"),
     "trim": ("uav_sim.cli_trim", "the wings-level or climbing trim of an airframe"),
+    "estimate": ("airdata_estimator.cli_estimate", "run the MHE or the EKF over a flight log (CSV)"),
+    "evaluate": ("airdata_estimator.cli_evaluate", "RMSE of an estimate against a simulated flight's truth"),
 }
 
 

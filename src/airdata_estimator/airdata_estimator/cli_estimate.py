@@ -1,0 +1,70 @@
+"""``airdata estimate``: run the MHE or the EKF over a canonical flight log."""
+from __future__ import annotations
+
+import argparse
+import csv
+import pathlib
+import sys
+import time
+
+import numpy as np
+
+from .estimators import ESTIMATORS, make_estimator
+from .flightlog import FlightLogError, read_flight_log
+from .samples import COLUMNS
+from .settings import load_settings
+
+EXTRA = ("valid", "solver_ok", "iterations", "solve_time_ms")
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("flight", help="canonical flight log (CSV); truth columns are never read")
+    parser.add_argument("--estimator", choices=sorted(ESTIMATORS), default="mhe")
+    parser.add_argument("--window", type=int, help="MHE window L (intervals; default from the config)")
+    parser.add_argument("--config", default="default",
+                        help="estimator settings: a preset (default, paper) or a YAML path")
+    parser.add_argument("--out", required=True, help="estimate CSV to write")
+
+
+def main(args: argparse.Namespace) -> int:
+    if args.window is not None and args.window < 1:
+        raise FlightLogError(f"--window must be at least 1, not {args.window}")
+    settings = load_settings(args.config, window=args.window)
+    out = pathlib.Path(args.out)
+    if not out.parent.exists() or out.is_dir():
+        raise FlightLogError(f"cannot write {out}: {'it is a directory' if out.is_dir() else 'no such folder'}")
+    samples, report = read_flight_log(args.flight, rate=settings.rate)
+    estimator = make_estimator(args.estimator, settings)
+    tmp = out.with_name(out.name + ".partial")
+    bar = None
+    if sys.stderr.isatty():
+        from tqdm import tqdm
+        bar = tqdm(total=len(samples), unit="tick", desc=f"estimate {args.estimator}", file=sys.stderr)
+    t0 = time.monotonic()
+    times, failures = [], 0
+    try:
+        with open(tmp, "w", newline="") as fh:
+            writer = csv.writer(fh)
+            writer.writerow(COLUMNS + EXTRA)
+            for sample in samples:
+                e = estimator.step(sample)
+                if e.valid:
+                    times.append(e.solver.solve_time)
+                    failures += not e.solver.success
+                writer.writerow([f"{v:.10g}" for v in e.row()]
+                                + [int(e.valid), int(e.solver.success), e.solver.iterations,
+                                   f"{e.solver.solve_time * 1e3:.3f}"])
+                if bar:
+                    bar.update(1)
+        tmp.replace(out)
+    except OSError as exc:
+        tmp.unlink(missing_ok=True)
+        raise FlightLogError(f"cannot write {out}: {exc.strerror}") from None
+    finally:
+        if bar:
+            bar.close()
+    ms = 1e3 * np.array(times) if times else np.array([np.nan])
+    print(f"estimate: {args.estimator} (config {args.config}, L = {settings.window}) on {args.flight}: "
+          f"{report.summary()}; {len(samples)} ticks -> {out}; solve time median {np.median(ms):.1f} ms, "
+          f"max {np.max(ms):.1f} ms; {failures} solver failures; {time.monotonic() - t0:.1f} s")
+    return 0

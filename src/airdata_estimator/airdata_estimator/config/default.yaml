@@ -1,0 +1,29 @@
+# The seed paper's tuning (Wenz & Johansen, section IV-B/C; orderings as in
+# ../shared/notes/seed-errata.md). Vector orders: x = (u_t, v_t, w_t) NED;
+# p = (u_s, v_s, w_s, K*C_L0, K*C_Lalpha, gamma); measurements (f_z, u^b);
+# W = (3 turbulence process noises, input noise on u^b, v^b, w^b, u_r^m).
+rate: 10.0                 # Hz (seed V)
+window: 20                 # L (seed V: L = 20)
+collocation_degree: 5      # d (seed IV-B)
+arrival_weight: 20.0       # c = L (seed V-A)
+x0: [0.0, 0.0, 0.0]                          # eq. 54
+p0: [0.0, 0.0, 0.0, 0.01, 0.0, 1.0]          # eq. 54
+P0: [1.0e-5, 1.0e-5, 1.0e-5, 1.0e-2, 1.0e-2, 1.0e-5, 1.0e-5, 3.0e-3, 1.0e-8]   # eq. 55
+# eq. 56, given here already multiplied by dT = 0.1 s. The turbulence entries (1, 1, 1) dT
+# are the paper's (1e-2, 1e-2, 1) dT rescaled to the MIL-F-8785C intensities (see W below).
+Q: [1.0e-1, 1.0e-1, 1.0e-1, 1.0e-7, 1.0e-7, 1.0e-13, 1.0e-13, 1.0e-21, 1.0e-21]
+R_normal: [1.0, 0.1]       # eq. 57
+R_maneuver: [1.2, 0.1]     # eq. 58, when |q| >= 0.2 rad/s anywhere in the window
+q_threshold: 0.2
+# eq. 59. The turbulence weights (1, 1, 1) are the paper's (1e-2, 1e-2, 1): its eq. 11
+# lacks the standard's factor 0.1 on sigma_u, sigma_v, which its weights 1e-2 undo
+# (0.1^2 = 1e-2); with the standard's intensities (model.py) the same noise power is 1.
+# The input-noise weights 1e-3 are the paper's printed values (a variance of
+# (0.03 m/s)^2), not the simulated sensor noise (0.001 m/s)^2 that IV-C says they equal.
+W: [1.0, 1.0, 1.0, 1.0e-3, 1.0e-3, 1.0e-3, 1.0e-3]
+p_min: [-inf, -inf, -inf, -0.1, 0.0, 0.0]    # eq. 53 (no bounds on the winds)
+p_max: [inf, inf, inf, 0.2, 1.0, 2.0]
+kappa: -21.0               # eq. 34 (n_a + kappa = 3)
+arrival_mean: predicted    # eq. 39-40: the arrival mean is the UKF's prediction
+turbulence_w6: auto        # W6 from the estimated steady wind (the paper used the true 6 m/s)
+turbulence_w6_min: 1.0

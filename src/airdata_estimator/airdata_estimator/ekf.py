@@ -1,0 +1,78 @@
+"""The EKF baseline (the seed's comparison, its reference [28]) on the same model and tuning.
+
+State s = (x, p) (9): turbulent wind and parameters, as the MHE's. Per tick:
+
+    predict   x <- x + dT f(x, u-tilde, p)          (eq. 21 without the noise), p <- p
+              P <- F P F^T + G Q G^T,  F = d(predict)/ds,  G = d(noise)/d(q)  (q = (q_x, q_p), cov Q eq. 56)
+              the turbulence noise enters shaped as in the MHE: w = sigma sqrt(2 dT V_a-bar / L) q_x
+    update    z = (f_z, u^b), h of eq. 24 at the raw inputs (input noise is not modelled
+              separately: the filter cannot, which is the paper's point), R of eq. 57/58
+              (eq. 58 when |q| >= q_threshold over the last L + 1 samples, as the MHE);
+              Joseph-form covariance update; p projected onto its bounds (eq. 53).
+
+Standard deviations of p: the square roots of the diagonal of P.
+"""
+from __future__ import annotations
+
+import collections
+import time
+
+import casadi as ca
+import numpy as np
+
+from . import model
+from .samples import Estimate, Sample, SolverInfo, input_vector, make_estimate, measurement_vector
+from .settings import Settings
+
+
+class EKF:
+    name = "ekf"
+
+    def __init__(self, settings: Settings):
+        self.s = settings
+        self.dt = settings.dt
+        sx = ca.SX.sym("s", 9)
+        u = ca.SX.sym("u", model.NU)
+        q = ca.SX.sym("q", 9)
+        w6 = ca.SX.sym("w6")
+        x, p = sx[0:3], sx[3:9]
+        nxt = ca.vertcat(x + self.dt * model.turbulence_rate(x, u, p) + model.turbulence_noise(u, p, q[0:3], self.dt, w6),
+                         p + q[3:9])
+        z = model.measurement(x, u, p)
+        self._predict = ca.Function("ekf_predict", [sx, u, q, w6],
+                                    [ca.substitute(nxt, q, ca.DM.zeros(9)), ca.jacobian(nxt, sx), ca.jacobian(nxt, q)])
+        self._measure = ca.Function("ekf_measure", [sx, u], [z, ca.jacobian(z, sx)])
+        self.state = np.concatenate([settings.x0, settings.p0]).astype(float)
+        self.P = np.diag(settings.P0).astype(float)
+        self.Q = np.diag(settings.Q)
+        self.lo = np.concatenate([[-np.inf] * 3, settings.p_min])
+        self.hi = np.concatenate([[np.inf] * 3, settings.p_max])
+        self._q_recent: collections.deque = collections.deque(maxlen=settings.window + 1)
+        self._u_prev: np.ndarray | None = None
+        self.ticks = 0
+
+    def step(self, sample: Sample) -> Estimate:
+        t0 = time.perf_counter()
+        u = input_vector(sample)
+        z = measurement_vector(sample, u)
+        self._q_recent.append(abs(sample.q))
+        if self._u_prev is not None:  # predict over the interval from the previous sample
+            nxt, F, G = (np.asarray(m) for m in self._predict(self.state, self._u_prev, np.zeros(9),
+                                                               self.s.w6(self.state[3:6])))
+            self.state = nxt.ravel()
+            self.P = F @ self.P @ F.T + G @ self.Q @ G.T
+        R = np.diag(self.s.R_maneuver if max(self._q_recent) >= self.s.q_threshold else self.s.R_normal)
+        z_hat, H = (np.asarray(m) for m in self._measure(self.state, u))
+        S = H @ self.P @ H.T + R
+        K = np.linalg.solve(S.T, (self.P @ H.T).T).T
+        innovation = z - z_hat.ravel()
+        self.state = np.clip(self.state + K @ innovation, self.lo, self.hi)
+        I_KH = np.eye(9) - K @ H
+        self.P = I_KH @ self.P @ I_KH.T + K @ R @ K.T
+        self._u_prev = u
+        self.ticks += 1
+        nis = float(innovation @ np.linalg.solve(S, innovation))
+        info = SolverInfo("ekf", True, "ok", 1, time.perf_counter() - t0, nis)
+        p_std = np.sqrt(np.clip(np.diag(self.P)[3:], 0.0, None))
+        return make_estimate(sample.t, self.state[0:3], self.state[3:9], p_std, u, sample.fz,
+                             self.ticks > self.s.window, info)

@@ -1,0 +1,128 @@
+"""Reading the canonical flight log (CSV; format in README) into estimator samples.
+
+Only the required columns are read; truth columns (``true_*``) and unknown columns are
+ignored by construction. Rows whose required values are missing, NaN or Inf are skipped
+and counted, as are rows whose time does not increase. A log at another rate than the
+estimator's (20 Hz, 50 Hz, irregular) is resampled onto the estimator's grid by linear
+interpolation (yaw unwrapped first), never extrapolated: grid points beyond the first
+and last row, or inside a gap of more than ``max_gap`` seconds between rows, are left out
+(and counted).
+"""
+from __future__ import annotations
+
+import csv
+import dataclasses
+import math
+import pathlib
+
+import numpy as np
+
+from .samples import Sample
+
+REQUIRED = ("t", "fx", "fy", "fz", "p", "q", "r", "vn", "ve", "vd", "roll", "pitch", "yaw", "pitot", "h")
+
+
+class FlightLogError(ValueError):
+    user_error = True
+
+
+@dataclasses.dataclass(frozen=True)
+class LogReport:
+    rows: int  # data rows in the file
+    skipped_bad: int  # rows with a missing, NaN or Inf required value
+    skipped_time: int  # rows whose t did not increase
+    resampled: bool
+    grid_dropped: int  # estimator grid points left out (gaps)
+
+    def summary(self) -> str:
+        parts = [f"{self.rows} rows"]
+        if self.skipped_bad:
+            parts.append(f"{self.skipped_bad} skipped (NaN/Inf/missing in a required column)")
+        if self.skipped_time:
+            parts.append(f"{self.skipped_time} skipped (time not increasing)")
+        if self.resampled:
+            parts.append("resampled to the estimator rate")
+        if self.grid_dropped:
+            parts.append(f"{self.grid_dropped} ticks left out inside gaps")
+        return ", ".join(parts)
+
+
+def read_columns(path: pathlib.Path | str, required=REQUIRED) -> tuple[dict[str, np.ndarray], int]:
+    """The ``required`` columns of a CSV as float arrays (unparseable -> NaN), and the row count."""
+    path = pathlib.Path(path)
+    try:
+        fh = open(path, newline="")
+    except OSError as exc:
+        raise FlightLogError(f"cannot read {path}: {exc.strerror}") from None
+    with fh:
+        reader = csv.reader(fh)
+        try:
+            header = [h.strip() for h in next(reader)]
+        except StopIteration:
+            raise FlightLogError(f"{path}: empty file") from None
+        missing = [c for c in required if c not in header]
+        if missing:
+            raise FlightLogError(f"{path}: missing required column(s): {' '.join(missing)}")
+        cols = [header.index(c) for c in required]
+        data = []
+        for row in reader:
+            if not row:
+                continue
+            values = []
+            for i in cols:
+                try:
+                    values.append(float(row[i]))
+                except (ValueError, IndexError):
+                    values.append(math.nan)
+            data.append(values)
+    arr = np.array(data, dtype=float).reshape(-1, len(required))
+    return {name: arr[:, k] for k, name in enumerate(required)}, arr.shape[0]
+
+
+def read_flight_log(path: pathlib.Path | str, rate: float = 10.0, max_gap: float = 0.5) -> tuple[list[Sample], LogReport]:
+    cols, n_rows = read_columns(path)
+    good = np.all([np.isfinite(cols[c]) for c in REQUIRED], axis=0) if n_rows else np.zeros(0, bool)
+    skipped_bad = int(n_rows - good.sum())
+    cols = {k: v[good] for k, v in cols.items()}
+    t = cols["t"]
+    keep = np.ones(t.size, bool)
+    last = -math.inf
+    for i, ti in enumerate(t):  # drop rows whose time does not increase
+        if ti <= last:
+            keep[i] = False
+        else:
+            last = ti
+    skipped_time = int((~keep).sum())
+    cols = {k: v[keep] for k, v in cols.items()}
+    t = cols["t"]
+    if t.size < 2:
+        raise FlightLogError(f"{path}: fewer than two usable rows ({n_rows} rows, {skipped_bad} with bad values)")
+    period = 1.0 / rate
+    steps = np.diff(t)
+    on_grid = np.allclose(steps, period, atol=1e-6 * period + 1e-9)
+    grid_dropped = 0
+    if on_grid:
+        grid, values = t, cols
+    else:
+        grid = t[0] + period * np.arange(int(math.floor((t[-1] - t[0]) / period + 1e-9)) + 1)
+        # no interpolation across gaps longer than max_gap
+        right = np.clip(np.searchsorted(t, grid, side="left"), 1, t.size - 1)
+        gap = t[right] - t[right - 1]
+        exact = np.isclose(t[np.clip(np.searchsorted(t, grid), 0, t.size - 1)], grid, atol=1e-9)
+        ok = (gap <= max_gap + 1e-9) | exact
+        grid_dropped = int((~ok).sum())
+        grid = grid[ok]
+        values = {}
+        for name, v in cols.items():
+            series = np.unwrap(v) if name == "yaw" else v
+            interp = np.interp(grid, t, series)
+            values[name] = (interp + math.pi) % (2 * math.pi) - math.pi if name == "yaw" else interp
+        values["t"] = grid
+    samples = [
+        Sample(float(values["t"][i]), float(values["fz"][i]), float(values["q"][i]),
+               (float(values["vn"][i]), float(values["ve"][i]), float(values["vd"][i])),
+               (float(values["roll"][i]), float(values["pitch"][i]), float(values["yaw"][i])),
+               float(values["pitot"][i]), float(values["h"][i]))
+        for i in range(len(values["t"]))
+    ]
+    return samples, LogReport(n_rows, skipped_bad, skipped_time, not on_grid, grid_dropped)

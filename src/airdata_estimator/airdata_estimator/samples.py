@@ -1,0 +1,95 @@
+"""What goes into an estimator and what comes out of it, shared by the MHE and the EKF.
+
+A :class:`Sample` holds one tick's raw sensor data (NED/FRD, SI). The model's input and
+measurement vectors are formed here (seed eq. 15, 23): the GNSS velocity is rotated into
+the body frame with the attitude; u^b is both an input and a measurement.
+An :class:`Estimate` is one tick's result; ``COLUMNS`` are the columns of ``estimate``'s
+CSV output, in order.
+"""
+from __future__ import annotations
+
+import dataclasses
+import math
+
+import numpy as np
+
+from .model import FUNCTIONS
+
+
+@dataclasses.dataclass(frozen=True)
+class Sample:
+    t: float  # s
+    fz: float  # specific force, body z (FRD), m/s^2
+    q: float  # pitch rate, rad/s (selects R, eq. 57-58)
+    v_ned: tuple[float, float, float]  # GNSS velocity over ground, NED, m/s
+    euler: tuple[float, float, float]  # roll, pitch, yaw, rad (ZYX, FRD relative to NED)
+    pitot: float  # pitot reading u_r^m, m/s
+    h: float  # altitude above ground, m
+
+
+def rotation_nb(roll: float, pitch: float, yaw: float) -> np.ndarray:
+    """R_n^b (NED -> body FRD) of ZYX Euler angles."""
+    cf, sf, ct, st, cp, sp = math.cos(roll), math.sin(roll), math.cos(pitch), math.sin(pitch), \
+        math.cos(yaw), math.sin(yaw)
+    return np.array([
+        [ct * cp, ct * sp, -st],
+        [sf * st * cp - cf * sp, sf * st * sp + cf * cp, sf * ct],
+        [cf * st * cp + sf * sp, cf * st * sp - sf * cp, cf * ct],
+    ])
+
+
+def input_vector(s: Sample) -> np.ndarray:
+    """u-tilde (8): v^b (GNSS velocity in body axes), u_r^m, roll, pitch, yaw, h (eq. 15)."""
+    vb = rotation_nb(*s.euler) @ np.asarray(s.v_ned, dtype=float)
+    return np.array([vb[0], vb[1], vb[2], s.pitot, s.euler[0], s.euler[1], s.euler[2], s.h])
+
+
+def measurement_vector(s: Sample, u_tilde: np.ndarray) -> np.ndarray:
+    """z (2): measured f_z and u^b (eq. 23)."""
+    return np.array([s.fz, u_tilde[0]])
+
+
+ESTIMATE_FIELDS = ("airspeed", "alpha_aero", "alpha_wind", "beta", "wind_n", "wind_e", "wind_d",
+                   "wind_s_n", "wind_s_e", "wind_s_d", "kcl0", "kclalpha", "gamma")
+STD_FIELDS = ("wind_s_n", "wind_s_e", "wind_s_d", "kcl0", "kclalpha", "gamma")
+COLUMNS = ("t",) + ESTIMATE_FIELDS + tuple(f"{n}_std" for n in STD_FIELDS)
+
+
+@dataclasses.dataclass(frozen=True)
+class SolverInfo:
+    name: str  # e.g. "ipopt", "ekf"
+    success: bool
+    status: str
+    iterations: int
+    solve_time: float  # s
+    cost: float
+
+
+@dataclasses.dataclass(frozen=True)
+class Estimate:
+    t: float
+    x: np.ndarray  # turbulent wind, NED (3)
+    p: np.ndarray  # (u_s, v_s, w_s, K C_L0, K C_Lalpha, gamma)
+    p_std: np.ndarray  # (6) standard deviations of p
+    airspeed: float
+    alpha_aero: float
+    alpha_wind: float
+    beta: float
+    valid: bool  # False until the estimator has a full window / converged start
+    solver: SolverInfo
+
+    @property
+    def wind(self) -> np.ndarray:
+        return self.p[0:3] + self.x
+
+    def row(self) -> list[float]:
+        values = [self.t, self.airspeed, self.alpha_aero, self.alpha_wind, self.beta, *self.wind,
+                  *self.p[0:3], self.p[3], self.p[4], self.p[5], *self.p_std]
+        return [float(v) for v in values]
+
+
+def make_estimate(t: float, x, p, p_std, u: np.ndarray, fz: float, valid: bool, solver: SolverInfo) -> Estimate:
+    """The outputs at one sample from the state, parameters and the (corrected) input."""
+    Va, alpha_aero, alpha_wind, beta = (float(v) for v in np.asarray(FUNCTIONS["outputs"](x, u, p, fz)).ravel())
+    return Estimate(t, np.asarray(x, float).ravel(), np.asarray(p, float).ravel(), np.asarray(p_std, float).ravel(),
+                    Va, alpha_aero, alpha_wind, beta, valid, solver)

@@ -1,0 +1,152 @@
+"""Typed estimator settings (dataclasses) and their YAML files.
+
+``load_settings("paper")`` reads ``airdata_estimator/config/paper.yaml`` (the seed's
+tuning, section IV-B/C); a path reads any file of the same shape. Unknown or missing keys
+are a :class:`SettingsError` naming the key. Vectors are in the model's order:
+x = (u_t, v_t, w_t); p = (u_s, v_s, w_s, K*C_L0, K*C_Lalpha, gamma); input noise on
+(u^b, v^b, w^b, u_r^m); measurements (f_z, u^b).
+"""
+from __future__ import annotations
+
+import dataclasses
+import math
+import pathlib
+import typing
+
+import yaml
+
+CONFIG_DIR = pathlib.Path(__file__).resolve().parent / "config"
+
+
+class SettingsError(ValueError):
+    user_error = True
+
+
+@dataclasses.dataclass(frozen=True)
+class Settings:
+    rate: float  # Hz, estimator rate (samples per second)
+    window: int  # L: intervals in the horizon; L + 1 samples (seed eq. 25)
+    collocation_degree: int  # d (seed IV-B: 5), Legendre roots
+    arrival_weight: float  # c, the arrival-cost tuning factor (seed V-A: best c = L = 20)
+    x0: tuple[float, ...]  # (3) initial turbulent wind (eq. 54)
+    p0: tuple[float, ...]  # (6) initial parameters (eq. 54)
+    P0: tuple[float, ...]  # (9) diagonal of the initial arrival covariance (eq. 55)
+    Q: tuple[float, ...]  # (9) diagonal of the process noise covariance, times dT (eq. 56)
+    R_normal: tuple[float, ...]  # (2) measurement covariance (eq. 57)
+    R_maneuver: tuple[float, ...]  # (2) ... when |q| >= q_threshold in the window (eq. 58)
+    q_threshold: float  # rad/s
+    W: tuple[float, ...]  # (7) process noise (3) and input noise (4) weights (eq. 59)
+    p_min: tuple[float, ...]  # (6) lower bounds (eq. 53; -inf for winds)
+    p_max: tuple[float, ...]  # (6)
+    kappa: float  # unscented transform (eq. 34; the paper: -21)
+    # W6, the wind speed 6 m above ground that sets the turbulence intensity (eq. 11-12):
+    # a number (m/s), or "auto": the horizontal steady-wind speed of the current estimate,
+    # floored at turbulence_w6_min (the paper used the simulator's value, 6 m/s).
+    turbulence_w6: str = "auto"
+    turbulence_w6_min: float = 1.0  # m/s
+    arrival_mean: str = "predicted"  # "predicted" (eq. 39-40) or "updated" (standard UKF)
+    max_iter: int = 100  # IPOPT iterations per tick
+    tol: float = 1e-8  # IPOPT tolerance
+
+    def __post_init__(self) -> None:
+        lengths = {"x0": 3, "p0": 6, "P0": 9, "Q": 9, "R_normal": 2, "R_maneuver": 2, "W": 7,
+                   "p_min": 6, "p_max": 6}
+        for name, n in lengths.items():
+            if len(getattr(self, name)) != n:
+                raise SettingsError(f"'{name}' must have {n} values, not {len(getattr(self, name))}")
+        for name in ("P0", "Q", "R_normal", "R_maneuver", "W"):
+            if any(not v > 0.0 for v in getattr(self, name)):
+                raise SettingsError(f"'{name}' must be positive")
+        if self.window < 1 or self.collocation_degree < 1:
+            raise SettingsError("'window' and 'collocation_degree' must be at least 1")
+        if self.turbulence_w6 != "auto":
+            try:
+                if not float(self.turbulence_w6) >= 0.0:
+                    raise ValueError
+            except ValueError:
+                raise SettingsError("'turbulence_w6' must be auto or a non-negative number of m/s") from None
+        if self.arrival_mean not in ("predicted", "updated"):
+            raise SettingsError("'arrival_mean' must be predicted or updated")
+        if any(lo > hi for lo, hi in zip(self.p_min, self.p_max)):
+            raise SettingsError("'p_min' must not exceed 'p_max'")
+
+    @property
+    def dt(self) -> float:
+        return 1.0 / self.rate
+
+    def w6(self, steady_wind_ned) -> float:
+        """W6 for the turbulence intensity, m/s (see turbulence_w6)."""
+        if self.turbulence_w6 == "auto":
+            return max(self.turbulence_w6_min, float((steady_wind_ned[0] ** 2 + steady_wind_ned[1] ** 2) ** 0.5))
+        return float(self.turbulence_w6)
+
+    def replace(self, **changes) -> "Settings":
+        return dataclasses.replace(self, **changes)
+
+
+def _value(name: str, hint, value, where: str):
+    origin = typing.get_origin(hint)
+    if origin is tuple:
+        if not isinstance(value, (list, tuple)):
+            raise SettingsError(f"{where}: '{name}' must be a list of numbers")
+        out = []
+        for v in value:
+            if isinstance(v, str) and v in ("inf", "-inf"):
+                v = float(v)
+            if isinstance(v, bool) or not isinstance(v, (int, float)) or math.isnan(v):
+                raise SettingsError(f"{where}: '{name}' must be a list of numbers, found {v!r}")
+            out.append(float(v))
+        return tuple(out)
+    if hint is int:
+        if isinstance(value, bool) or not isinstance(value, int):
+            raise SettingsError(f"{where}: '{name}' must be an integer")
+        return value
+    if hint is float:
+        if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
+            raise SettingsError(f"{where}: '{name}' must be a finite number")
+        return float(value)
+    if hint is str and isinstance(value, (int, float)) and not isinstance(value, bool):
+        return str(value)
+    if hint is str and not isinstance(value, str):
+        raise SettingsError(f"{where}: '{name}' must be a string")
+    return value
+
+
+def settings_from_dict(data: dict, where: str = "<settings>") -> Settings:
+    if not isinstance(data, dict):
+        raise SettingsError(f"{where}: must be a mapping of settings")
+    hints = typing.get_type_hints(Settings)
+    fields = {f.name: f for f in dataclasses.fields(Settings)}
+    for key in data:
+        if key not in fields:
+            raise SettingsError(f"{where}: unknown key '{key}'")
+    values = {}
+    for name, field in fields.items():
+        if name not in data:
+            if field.default is dataclasses.MISSING:
+                raise SettingsError(f"{where}: missing required key '{name}'")
+            continue
+        values[name] = _value(name, hints[name], data[name], where)
+    try:
+        return Settings(**values)
+    except SettingsError as exc:
+        raise SettingsError(f"{where}: {exc}") from None
+
+
+def load_settings(name_or_path: str = "paper", **overrides) -> Settings:
+    """Settings from a shipped preset (``paper``) or a YAML path, with keyword overrides."""
+    path = pathlib.Path(name_or_path)
+    if not (path.suffix in (".yaml", ".yml") or path.exists()):
+        path = CONFIG_DIR / f"{name_or_path}.yaml"
+        if not path.is_file():
+            presets = ", ".join(sorted(p.stem for p in CONFIG_DIR.glob("*.yaml")))
+            raise SettingsError(f"unknown estimator config '{name_or_path}' (presets: {presets}; or a .yaml path)")
+    if not path.is_file():
+        raise SettingsError(f"estimator config {path} not found")
+    try:
+        data = yaml.safe_load(path.read_text())
+    except yaml.YAMLError:
+        raise SettingsError(f"{path}: not valid YAML") from None
+    data = dict(data or {})
+    data.update({k: v for k, v in overrides.items() if v is not None})
+    return settings_from_dict(data, str(path))
