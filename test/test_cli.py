@@ -46,3 +46,93 @@ def test_demo_placeholder_says_so():
     result = airdata("demo")
     assert result.returncode == 0
     assert "placeholder" in result.stdout
+
+
+@pytest.fixture(scope="module")
+def short_flight(tmp_path_factory):
+    out = tmp_path_factory.mktemp("flight") / "flight.csv"
+    result = airdata("simulate", "--duration", "12", "--seed", "4", "--out", str(out))
+    assert result.returncode == 0, result.stderr
+    return out
+
+
+def test_simulate_writes_the_canonical_log(short_flight):
+    import csv
+    with open(short_flight) as fh:
+        rows = list(csv.DictReader(fh))
+    assert len(rows) == 121
+    for col in ("t", "fx", "fy", "fz", "p", "q", "r", "vn", "ve", "vd", "roll", "pitch", "yaw", "pitot", "h",
+                "elevator", "aileron", "rudder", "throttle", "true_wind_n", "true_wind_s_e", "true_airspeed",
+                "true_alpha", "true_beta"):
+        assert col in rows[0]
+
+
+@pytest.mark.parametrize("args, message", [
+    (("simulate", "--duration", "-5", "--out", "/tmp/x.csv"), "duration must be a finite number >= 0.0"),
+    (("simulate", "--airframe", "nope", "--out", "/tmp/x.csv"), "unknown airframe 'nope'"),
+    (("simulate", "--scenario", "nope", "--out", "/tmp/x.csv"), "unknown scenario 'nope'"),
+    (("simulate", "--duration", "1", "--out", "/nonexistent/x.csv"), "cannot write /nonexistent/x.csv"),
+    (("trim", "--airframe", "x8", "--airspeed", "18", "--flight-path-angle", "0.5"), "x8 cannot fly 18.0 m/s at gamma 0.5 rad"),
+    (("estimate", "/nonexistent.csv", "--out", "/tmp/e.csv"), "cannot read /nonexistent.csv"),
+])
+def test_simulator_and_estimator_bad_input(args, message):
+    result = airdata(*args)
+    assert result.returncode == 2, result
+    lines = [line for line in result.stderr.splitlines() if not line.startswith("airdata setup")]
+    assert len(lines) == 1 and message in lines[0], result.stderr
+
+
+def test_trim_json_keys():
+    import json
+    result = airdata("trim", "--airframe", "x8", "--airspeed", "18", "--json")
+    data = json.loads(result.stdout)
+    for key in ("alpha", "theta", "elevator", "aileron", "rudder", "throttle", "residual"):
+        assert key in data
+    assert data["residual"] < 1e-6
+
+
+def test_estimate_names_missing_columns(tmp_path, short_flight):
+    lines = short_flight.read_text().splitlines()
+    header = lines[0].split(",")
+    drop = [header.index("pitot"), header.index("h")]
+    cut = [",".join(v for i, v in enumerate(line.split(",")) if i not in drop) for line in lines]
+    bad = tmp_path / "cut.csv"
+    bad.write_text("\n".join(cut) + "\n")
+    result = airdata("estimate", str(bad), "--out", str(tmp_path / "e.csv"))
+    assert result.returncode == 2
+    assert "missing required column(s): pitot h" in result.stderr and "Traceback" not in result.stderr
+
+
+def test_estimate_skips_and_counts_bad_rows_and_evaluate_writes_json_and_plots(tmp_path, short_flight):
+    import csv
+    import json
+    import math
+    lines = short_flight.read_text().splitlines()
+    header = lines[0].split(",")
+    k = header.index("fz")
+    for i in (30, 31, 77):
+        row = lines[i].split(",")
+        row[k] = "nan" if i != 77 else "inf"
+        lines[i] = ",".join(row)
+    dirty = tmp_path / "dirty.csv"
+    dirty.write_text("\n".join(lines) + "\n")
+    est = tmp_path / "est.csv"
+    result = airdata("estimate", str(dirty), "--estimator", "mhe", "--out", str(est))
+    assert result.returncode == 0, result.stderr
+    assert "3 skipped (NaN/Inf/missing in a required column)" in result.stdout
+    with open(est) as fh:
+        rows = list(csv.DictReader(fh))
+    assert len(rows) == 121  # resampled onto the 10 Hz grid across the 0.2 s holes
+    assert all(math.isfinite(float(r[c])) for r in rows for c in ("airspeed", "alpha_aero", "beta", "kclalpha"))
+    metrics = tmp_path / "m.json"
+    plots = tmp_path / "plots"
+    result = airdata("evaluate", str(est), "--truth", str(short_flight), "--skip", "3",
+                     "--json", str(metrics), "--plots", str(plots))
+    assert result.returncode == 0, result.stderr
+    data = json.loads(metrics.read_text())
+    assert data["skip_s"] == 3.0
+    assert set(data["rmse"]) >= {"alpha_aero_deg", "alpha_wind_deg", "beta_deg", "airspeed_mps",
+                                 "wind_n_mps", "wind_e_mps", "wind_d_mps"}
+    assert set(data["baselines"]) == set(data["rmse"])
+    assert "baseline" in result.stdout and "paper MHE" in result.stdout
+    assert len(list(plots.glob("fig*.png"))) == 6

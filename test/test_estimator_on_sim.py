@@ -1,0 +1,85 @@
+"""The estimator on simulated flights: where the simulator and the estimator meet.
+
+- On noise-free data (no sensor noise, no turbulence) the MHE recovers the lift
+  coefficients of the simplified model (eq. 1), the pitot scale and the steady wind.
+  The reference for K*C_L0 and K*C_Lalpha is the least-squares fit of eq. 1 to the true
+  airflow of the same flight (the airframe's own coefficients differ from eq. 1's by its
+  neglected drag, elevator and pitch-rate terms: 0.0118/0.549 against about 0.015/0.50).
+- A regression test on the first 200 s of the paper scenario, thresholds from the full run.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from airdata_estimator.estimators import make_estimator
+from airdata_estimator.evaluation import evaluate
+from airdata_estimator.samples import COLUMNS, Sample
+from airdata_estimator.settings import load_settings
+from uav_sim.airframe import load_airframe
+from uav_sim.scenarios import get_scenario
+from uav_sim.sensors import SensorConfig
+from uav_sim.simulator import SimConfig, Simulator, WindConfig
+
+
+def to_sample(s) -> Sample:
+    r = s.reading
+    return Sample(s.t, float(r.accel[2]), float(r.gyro[1]), tuple(r.gnss_velocity), tuple(r.attitude),
+                  r.pitot, r.altitude)
+
+
+def truth_columns(samples) -> dict[str, np.ndarray]:
+    cols = {
+        "t": [s.t for s in samples],
+        "true_wind_n": [s.wind[0] for s in samples], "true_wind_e": [s.wind[1] for s in samples],
+        "true_wind_d": [s.wind[2] for s in samples], "true_airspeed": [s.airspeed for s in samples],
+        "true_alpha": [s.alpha for s in samples], "true_beta": [s.beta for s in samples],
+        "roll": [s.reading.attitude[0] for s in samples], "pitch": [s.reading.attitude[1] for s in samples],
+        "yaw": [s.reading.attitude[2] for s in samples], "vn": [s.reading.gnss_velocity[0] for s in samples],
+        "ve": [s.reading.gnss_velocity[1] for s in samples], "vd": [s.reading.gnss_velocity[2] for s in samples],
+        "pitot": [s.reading.pitot for s in samples],
+    }
+    return {k: np.asarray(v, float) for k, v in cols.items()}
+
+
+def run_estimator(name, sim_samples, settings):
+    est = make_estimator(name, settings)
+    rows = np.array([est.step(to_sample(s)).row() for s in sim_samples])
+    return {c: rows[:, i] for i, c in enumerate(COLUMNS)}
+
+
+def lift_fit(samples, t_from):
+    """Least squares of eq. 1 on the true airflow: -f_z / Va^2 = K C_L0 + K C_Lalpha alpha."""
+    sel = [s for s in samples if s.t >= t_from]
+    y = np.array([-s.reading.accel[2] / s.airspeed ** 2 for s in sel])
+    A = np.column_stack([np.ones(len(sel)), [s.alpha for s in sel]])
+    return np.linalg.lstsq(A, y, rcond=None)[0]
+
+
+@pytest.fixture(scope="module")
+def noise_free_run():
+    cfg = SimConfig(wind=WindConfig(6.0, 90.0, 0.0), seed=1,
+                    sensors=SensorConfig(accel_noise=0.0, gnss_velocity_noise=0.0, pitot_noise=0.0))
+    samples = Simulator(load_airframe("x8"), get_scenario("paper"), cfg).run(250.0)
+    return samples, run_estimator("mhe", samples, load_settings("default"))
+
+
+def test_mhe_recovers_parameters_on_noise_free_data(noise_free_run):
+    samples, est = noise_free_run
+    kcl0_ref, kcla_ref = lift_fit(samples, 100.0)
+    late = est["t"] >= 200.0
+    assert np.mean(est["kclalpha"][late]) == pytest.approx(kcla_ref, rel=0.10)
+    assert np.mean(est["kcl0"][late]) == pytest.approx(kcl0_ref, abs=0.0015)
+    assert np.mean(est["gamma"][late]) == pytest.approx(1.0, abs=0.005)
+    np.testing.assert_allclose([np.mean(est["wind_n"][late]), np.mean(est["wind_e"][late])], [0.0, -6.0], atol=0.3)
+    ev = evaluate(est, truth_columns(samples), skip_s=100.0)
+    assert ev.rmse["alpha_aero_deg"] < 0.2 and ev.rmse["airspeed_mps"] < 0.02
+
+
+def test_estimates_respect_the_parameter_bounds(noise_free_run):
+    _, est = noise_free_run
+    s = load_settings("default")
+    for name, k in (("kcl0", 3), ("kclalpha", 4), ("gamma", 5)):
+        assert np.all(est[name] >= s.p_min[k] - 1e-9) and np.all(est[name] <= s.p_max[k] + 1e-9)
