@@ -9,45 +9,18 @@
 """
 from __future__ import annotations
 
-import math
 
 import numpy as np
 import pytest
 
 from airdata_estimator.estimators import make_estimator
 from airdata_estimator.evaluation import evaluate
-from airdata_estimator.samples import COLUMNS, Sample
 from airdata_estimator.settings import load_settings
+from sim_bridge import run_estimator, truth_columns
 from uav_sim.airframe import load_airframe
 from uav_sim.scenarios import get_scenario
 from uav_sim.sensors import SensorConfig
 from uav_sim.simulator import SimConfig, Simulator, WindConfig
-
-
-def to_sample(s) -> Sample:
-    r = s.reading
-    return Sample(s.t, float(r.accel[2]), float(r.gyro[1]), tuple(r.gnss_velocity), tuple(r.attitude),
-                  r.pitot, r.altitude)
-
-
-def truth_columns(samples) -> dict[str, np.ndarray]:
-    cols = {
-        "t": [s.t for s in samples],
-        "true_wind_n": [s.wind[0] for s in samples], "true_wind_e": [s.wind[1] for s in samples],
-        "true_wind_d": [s.wind[2] for s in samples], "true_airspeed": [s.airspeed for s in samples],
-        "true_alpha": [s.alpha for s in samples], "true_beta": [s.beta for s in samples],
-        "roll": [s.reading.attitude[0] for s in samples], "pitch": [s.reading.attitude[1] for s in samples],
-        "yaw": [s.reading.attitude[2] for s in samples], "vn": [s.reading.gnss_velocity[0] for s in samples],
-        "ve": [s.reading.gnss_velocity[1] for s in samples], "vd": [s.reading.gnss_velocity[2] for s in samples],
-        "pitot": [s.reading.pitot for s in samples],
-    }
-    return {k: np.asarray(v, float) for k, v in cols.items()}
-
-
-def run_estimator(name, sim_samples, settings):
-    est = make_estimator(name, settings)
-    rows = np.array([est.step(to_sample(s)).row() for s in sim_samples])
-    return {c: rows[:, i] for i, c in enumerate(COLUMNS)}
 
 
 def lift_fit(samples, t_from):
@@ -63,7 +36,7 @@ def noise_free_run():
     cfg = SimConfig(wind=WindConfig(6.0, 90.0, 0.0), seed=1,
                     sensors=SensorConfig(accel_noise=0.0, gnss_velocity_noise=0.0, pitot_noise=0.0))
     samples = Simulator(load_airframe("x8"), get_scenario("paper"), cfg).run(250.0)
-    return samples, run_estimator("mhe", samples, load_settings("default"))
+    return samples, run_estimator(make_estimator("mhe", load_settings("default")), samples)
 
 
 def test_mhe_recovers_parameters_on_noise_free_data(noise_free_run):

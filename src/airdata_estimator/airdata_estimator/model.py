@@ -97,7 +97,12 @@ def turbulence_noise(u, p, eta_vt, dt, w6):
 
 
 def measurement(x, u, p):
-    """Eq. 24: the predicted (f_z, u^b)."""
+    """Eq. 24: the predicted (f_z, u^b).
+
+    The lift uses V_a-bar (eq. 22), as the paper does. (We tried the total airspeed
+    ||v_r|| of eq. 4, which eq. 1 states physically: on the paper scenario K*C_Lalpha then
+    ran into its bound and alpha errors tripled, as the paper's argument for V_a-bar
+    predicts: with it, the gradients with respect to v_s and v_t differ.)"""
     vr = relative_velocity(x, u, p)
     alpha = ca.atan2(vr[2], vr[0])
     Va_bar = vbar_a(u, p)

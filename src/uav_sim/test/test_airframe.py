@@ -27,40 +27,30 @@ def _x8_dict():
     return yaml.safe_load((AIRFRAME_DIR / "x8.yaml").read_text())
 
 
-def test_unknown_key_is_named(tmp_path):
+def _set(data, key, value):
+    section, _, name = key.rpartition(".")
+    (data[section] if section else data)[name] = value
+
+
+def _delete(data, key):
+    section, _, name = key.rpartition(".")
+    del (data[section] if section else data)[name]
+
+
+@pytest.mark.parametrize("edit, message", [
+    (lambda d: _set(d, "lift.C_Lalfa", 1.0), r"bad.yaml: unknown key 'lift.C_Lalfa'"),
+    (lambda d: _delete(d, "pitch.C_mq"), r"missing required key 'pitch.C_mq'"),
+    (lambda d: _delete(d, "propulsion.k_motor"), r"missing required key 'propulsion.k_motor' \(model simple\)"),
+    (lambda d: _set(d, "mass", "abc"), r"'mass' must be a finite number"),
+    (lambda d: _set(d, "mass", math.nan), r"'mass' must be a finite number"),
+    (lambda d: _set(d, "mass", True), r"'mass' must be a finite number"),
+])
+def test_bad_files_name_the_key(tmp_path, edit, message):
     data = _x8_dict()
-    data["lift"]["C_Lalfa"] = 1.0
+    edit(data)
     path = tmp_path / "bad.yaml"
     path.write_text(yaml.safe_dump(data))
-    with pytest.raises(AirframeError, match=r"bad.yaml: unknown key 'lift.C_Lalfa'"):
-        load_airframe(str(path))
-
-
-def test_missing_key_is_named(tmp_path):
-    data = _x8_dict()
-    del data["pitch"]["C_mq"]
-    path = tmp_path / "bad.yaml"
-    path.write_text(yaml.safe_dump(data))
-    with pytest.raises(AirframeError, match=r"missing required key 'pitch.C_mq'"):
-        load_airframe(str(path))
-
-
-def test_missing_propulsion_key_of_its_model_is_named(tmp_path):
-    data = _x8_dict()
-    del data["propulsion"]["k_motor"]
-    path = tmp_path / "bad.yaml"
-    path.write_text(yaml.safe_dump(data))
-    with pytest.raises(AirframeError, match=r"missing required key 'propulsion.k_motor' \(model simple\)"):
-        load_airframe(str(path))
-
-
-@pytest.mark.parametrize("value", ["abc", math.nan, True])
-def test_non_numbers_are_rejected(tmp_path, value):
-    data = _x8_dict()
-    data["mass"] = value
-    path = tmp_path / "bad.yaml"
-    path.write_text(yaml.safe_dump(data))
-    with pytest.raises(AirframeError, match="'mass' must be a finite number"):
+    with pytest.raises(AirframeError, match=message):
         load_airframe(str(path))
 
 

@@ -1,19 +1,24 @@
-# The seed paper's tuning (Wenz & Johansen, section IV-B/C; orderings as in
-# ../shared/notes/seed-errata.md). Vector orders: x = (u_t, v_t, w_t) NED;
+# Our default: the paper's tuning (paper.yaml) with two changes, chosen on tuning flights
+# (paper scenario, seeds 100 and 101; never on the seeds we report):
+#  - arrival_weight c = 10 instead of 20: with c = 20 the lift coefficients converge too
+#    slowly here (K*C_Lalpha still ~0.3-0.45 of ~0.5 after 700 s);
+#  - the u^b measurement variance 1e-3 (m/s)^2 instead of 0.1: the wind triangle of eq. 24
+#    row 2 has no model error, only sensor noise, and the looser value left the airspeed
+#    worse than the raw pitot (0.13 against 0.05 m/s RMSE). Vector orders: x = (u_t, v_t, w_t) NED;
 # p = (u_s, v_s, w_s, K*C_L0, K*C_Lalpha, gamma); measurements (f_z, u^b);
 # W = (3 turbulence process noises, input noise on u^b, v^b, w^b, u_r^m).
 rate: 10.0                 # Hz (seed V)
 window: 20                 # L (seed V: L = 20)
 collocation_degree: 5      # d (seed IV-B)
-arrival_weight: 20.0       # c = L (seed V-A)
+arrival_weight: 10.0       # c (the paper: c = L = 20, seed V-A)
 x0: [0.0, 0.0, 0.0]                          # eq. 54
 p0: [0.0, 0.0, 0.0, 0.01, 0.0, 1.0]          # eq. 54
 P0: [1.0e-5, 1.0e-5, 1.0e-5, 1.0e-2, 1.0e-2, 1.0e-5, 1.0e-5, 3.0e-3, 1.0e-8]   # eq. 55
 # eq. 56, given here already multiplied by dT = 0.1 s. The turbulence entries (1, 1, 1) dT
 # are the paper's (1e-2, 1e-2, 1) dT rescaled to the MIL-F-8785C intensities (see W below).
 Q: [1.0e-1, 1.0e-1, 1.0e-1, 1.0e-7, 1.0e-7, 1.0e-13, 1.0e-13, 1.0e-21, 1.0e-21]
-R_normal: [1.0, 0.1]       # eq. 57
-R_maneuver: [1.2, 0.1]     # eq. 58, when |q| >= 0.2 rad/s anywhere in the window
+R_normal: [1.0, 1.0e-3]    # eq. 57 with u^b variance 1e-3 (the paper: 0.1)
+R_maneuver: [1.2, 1.0e-3]  # eq. 58, when |q| >= 0.2 rad/s anywhere in the window
 q_threshold: 0.2
 # eq. 59. The turbulence weights (1, 1, 1) are the paper's (1e-2, 1e-2, 1): its eq. 11
 # lacks the standard's factor 0.1 on sigma_u, sigma_v, which its weights 1e-2 undo
