@@ -10,6 +10,8 @@
 from __future__ import annotations
 
 
+import math
+
 import numpy as np
 import pytest
 
@@ -44,7 +46,9 @@ def test_mhe_recovers_parameters_on_noise_free_data(noise_free_run):
     kcl0_ref, kcla_ref = lift_fit(samples, 100.0)
     late = est["t"] >= 200.0
     assert np.mean(est["kclalpha"][late]) == pytest.approx(kcla_ref, rel=0.10)
-    assert np.mean(est["kcl0"][late]) == pytest.approx(kcl0_ref, abs=0.0015)
+    # K*C_L0 to within the alpha-equivalent of the paper's alpha target (0.25 deg):
+    # an offset dK*C_L0 shifts alpha_aero by dK*C_L0 / K*C_Lalpha
+    assert np.mean(est["kcl0"][late]) == pytest.approx(kcl0_ref, abs=kcla_ref * math.radians(0.25))
     assert np.mean(est["gamma"][late]) == pytest.approx(1.0, abs=0.005)
     np.testing.assert_allclose([np.mean(est["wind_n"][late]), np.mean(est["wind_e"][late])], [0.0, -6.0], atol=0.3)
     ev = evaluate(est, truth_columns(samples), skip_s=100.0)
@@ -56,3 +60,31 @@ def test_estimates_respect_the_parameter_bounds(noise_free_run):
     s = load_settings("default")
     for name, k in (("kcl0", 3), ("kclalpha", 4), ("gamma", 5)):
         assert np.all(est[name] >= s.p_min[k] - 1e-9) and np.all(est[name] <= s.p_max[k] + 1e-9)
+
+
+# The first 200 s of the paper scenario, seed 0, evaluated over 100-200 s. The run is
+# deterministic, so these are the full 700 s run's own numbers over the same 100 s
+# (measured 2026-12-12: MHE alpha_aero 0.809 deg, alpha_wind 1.210 deg, airspeed 0.041 m/s,
+# beta 2.695 deg; EKF 1.611, 1.748, 0.059, 2.521), plus 15 % for platform differences in
+# the solver's floating point. The full run's 100-700 s figures are in README.md.
+REGRESSION = {"alpha_aero_deg": 0.809, "alpha_wind_deg": 1.210, "airspeed_mps": 0.041, "beta_deg": 2.695}
+
+
+@pytest.fixture(scope="module")
+def paper_start():
+    samples = Simulator(load_airframe("x8"), get_scenario("paper"), SimConfig(seed=0)).run(200.0)
+    truth = truth_columns(samples)
+    return {name: evaluate(run_estimator(make_estimator(name, load_settings("default")), samples), truth, 100.0)
+            for name in ("mhe", "ekf")}
+
+
+def test_paper_scenario_regression(paper_start):
+    mhe, ekf = paper_start["mhe"], paper_start["ekf"]
+    for key, value in REGRESSION.items():
+        assert mhe.rmse[key] <= 1.15 * value, (key, mhe.rmse[key])
+    # as in the paper: the MHE beats the EKF on alpha (both methods) and airspeed
+    for key in ("alpha_aero_deg", "alpha_wind_deg", "airspeed_mps"):
+        assert mhe.rmse[key] < ekf.rmse[key], key
+    # and beats doing nothing on alpha and on the wind
+    for key in ("alpha_aero_deg", "alpha_wind_deg", "wind_e_mps", "wind_n_mps", "wind_d_mps"):
+        assert mhe.rmse[key] < mhe.baselines[key], key

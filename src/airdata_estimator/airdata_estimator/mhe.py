@@ -150,6 +150,11 @@ class MHE:
         self._ukf_map = f.map(n_sigma)
 
     # --- one tick ------------------------------------------------------------------------
+    def excitation(self) -> float:
+        """0..1: the heading change over the window / excitation_yaw_range (see Settings)."""
+        yaw = np.unwrap([item[0][6] for item in self.window])
+        return float(min(1.0, (yaw.max() - yaw.min()) / self.s.excitation_yaw_range))
+
     def _R(self) -> np.ndarray:
         q_max = max(abs(item[3]) for item in self.window)
         return np.array(self.s.R_maneuver if q_max >= self.s.q_threshold else self.s.R_normal)
@@ -216,7 +221,8 @@ class MHE:
         P_inv = np.linalg.inv(self.P_hat)
         P_inv = 0.5 * (P_inv + P_inv.T)
         par = np.concatenate([U.ravel(order="F"), Z.ravel(order="F"), self.x_hat, self.p_hat,
-                              P_inv.ravel(order="F"), 1.0 / R, [self.s.arrival_weight, self.s.w6(self.p_hat[0:3])]])
+                              P_inv.ravel(order="F"), 1.0 / R,
+                              [self.s.arrival_weight_at(self.excitation()), self.s.w6(self.p_hat[0:3])]])
         w0 = self._initial_guess()
         t0 = time.perf_counter()
         sol = self.solver(x0=w0, p=par, lbx=self.lbw, ubx=self.ubw, lbg=0.0, ubg=0.0)

@@ -39,6 +39,14 @@ class Settings:
     p_min: tuple[float, ...]  # (6) lower bounds (eq. 53; -inf for winds)
     p_max: tuple[float, ...]  # (6)
     kappa: float  # unscented transform (eq. 34; the paper: -21)
+    # Excitation-scheduled c (ours; seed III: "c is an additional tuning factor used to
+    # increase the weight on past data in periods of low excitation"): c moves
+    # geometrically from arrival_weight (no excitation) to arrival_weight_excited (full
+    # excitation). Excitation: the heading change over the window divided by
+    # excitation_yaw_range, clipped to 0..1 (turns make the wind and the lift observable).
+    # None: a constant c = arrival_weight, as the paper.
+    arrival_weight_excited: float | None = None
+    excitation_yaw_range: float = 0.1745  # rad (10 deg)
     # W6, the wind speed 6 m above ground that sets the turbulence intensity (eq. 11-12):
     # a number (m/s), or "auto": the horizontal steady-wind speed of the current estimate,
     # floored at turbulence_w6_min (the paper used the simulator's value, 6 m/s).
@@ -74,6 +82,13 @@ class Settings:
     def dt(self) -> float:
         return 1.0 / self.rate
 
+    def arrival_weight_at(self, excitation: float) -> float:
+        """c for an excitation in 0..1 (see arrival_weight_excited)."""
+        if self.arrival_weight_excited is None:
+            return self.arrival_weight
+        e = min(1.0, max(0.0, excitation))
+        return self.arrival_weight ** (1.0 - e) * self.arrival_weight_excited ** e
+
     def w6(self, steady_wind_ned) -> float:
         """W6 for the turbulence intensity, m/s (see turbulence_w6)."""
         if self.turbulence_w6 == "auto":
@@ -101,6 +116,10 @@ def _value(name: str, hint, value, where: str):
         if isinstance(value, bool) or not isinstance(value, int):
             raise SettingsError(f"{where}: '{name}' must be an integer")
         return value
+    if hint == (float | None):
+        if value is None:
+            return None
+        hint = float
     if hint is float:
         if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
             raise SettingsError(f"{where}: '{name}' must be a finite number")

@@ -1,16 +1,21 @@
 # Our default: the paper's tuning (paper.yaml) with two changes, chosen on tuning flights
 # (paper scenario, seeds 100 and 101; never on the seeds we report):
-#  - arrival_weight c = 10 instead of 20: with c = 20 the lift coefficients converge too
-#    slowly here (K*C_Lalpha still ~0.3-0.45 of ~0.5 after 700 s);
+#  - c scheduled by excitation: the paper's c = 20 in straight flight, down to c = 1 in
+#    turns (arrival_weight_excited; settings.py): with a constant c = 20 the lift
+#    coefficients converge too slowly here (K*C_Lalpha ~0.3-0.45 of ~0.5 after 700 s),
+#    with a constant c = 1 the unobservable wind drifts in straight flight;
 #  - the u^b measurement variance 1e-3 (m/s)^2 instead of 0.1: the wind triangle of eq. 24
 #    row 2 has no model error, only sensor noise, and the looser value left the airspeed
-#    worse than the raw pitot (0.13 against 0.05 m/s RMSE). Vector orders: x = (u_t, v_t, w_t) NED;
+#    worse than the raw pitot (0.13 against 0.05 m/s RMSE).
+# Vector orders: x = (u_t, v_t, w_t) NED;
 # p = (u_s, v_s, w_s, K*C_L0, K*C_Lalpha, gamma); measurements (f_z, u^b);
 # W = (3 turbulence process noises, input noise on u^b, v^b, w^b, u_r^m).
 rate: 10.0                 # Hz (seed V)
 window: 20                 # L (seed V: L = 20)
 collocation_degree: 5      # d (seed IV-B)
-arrival_weight: 10.0       # c (the paper: c = L = 20, seed V-A)
+arrival_weight: 20.0       # c = L in straight flight (seed V-A)
+arrival_weight_excited: 1.0  # c in turns (heading change >= excitation_yaw_range over the window)
+excitation_yaw_range: 0.1745 # rad, 10 deg
 x0: [0.0, 0.0, 0.0]                          # eq. 54
 p0: [0.0, 0.0, 0.0, 0.01, 0.0, 1.0]          # eq. 54
 P0: [1.0e-5, 1.0e-5, 1.0e-5, 1.0e-2, 1.0e-2, 1.0e-5, 1.0e-5, 3.0e-3, 1.0e-8]   # eq. 55

@@ -1,5 +1,6 @@
 # The seed paper's tuning (Wenz & Johansen, section IV-B/C; orderings as in
-# ../shared/notes/seed-errata.md), as printed (turbulence weights rescaled, see W). Vector orders: x = (u_t, v_t, w_t) NED;
+# ../shared/notes/seed-errata.md), as printed (turbulence weights rescaled, see W).
+# Vector orders: x = (u_t, v_t, w_t) NED;
 # p = (u_s, v_s, w_s, K*C_L0, K*C_Lalpha, gamma); measurements (f_z, u^b);
 # W = (3 turbulence process noises, input noise on u^b, v^b, w^b, u_r^m).
 rate: 10.0                 # Hz (seed V)
