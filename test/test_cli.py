@@ -42,10 +42,14 @@ def test_setup_is_idempotent_and_fast_when_nothing_changed():
     assert "installing" not in result.stdout + result.stderr
 
 
-def test_demo_placeholder_says_so():
-    result = airdata("demo")
-    assert result.returncode == 0
-    assert "placeholder" in result.stdout
+def test_demo_runs_live_and_prints_the_table():
+    result = subprocess.run([str(ROOT / "airdata"), "demo", "--duration", "110", "--skip", "60", "--rtf", "8"],
+                            capture_output=True, text=True, timeout=300)
+    assert result.returncode == 0, result.stdout + result.stderr
+    out = result.stdout
+    assert "t   20.0 s | airspeed" in out and "RMSE after the first 60 s" in out
+    assert "alpha_aero_deg" in out and "baseline" in out
+    assert "sim_node 0, estimator_node 0" in out
 
 
 @pytest.fixture(scope="module")

@@ -1,40 +1,375 @@
-"""estimator_node: the ROS 2 face of the estimator.
+"""estimator_node: the MHE (or EKF) live on ROS 2 topics.
 
-Placeholder until the estimator-node issue: it starts, reports that no estimator runs yet
-on its EstimatorStatus topic once a second, and shuts down cleanly on SIGINT.
+A thin adapter (robot_localization's split): the core (``mhe.py``/``ekf.py``) knows
+nothing of ROS; this node owns the parameters, subscriptions, time, diagnostics and the
+rejection of bad or old data. Frames and time alignment: ``ros_inputs.py``.
+
+Each tick (``rate`` Hz on the node clock: simulation time with ``use_sim_time``) a
+sample is formed at ``tick time - input_delay`` from the buffered inputs (interpolated,
+never extrapolated) and handed to a worker thread that runs one estimator step and
+publishes. If the worker is still busy with the previous tick, the tick is skipped and
+counted (``EstimatorStatus.skipped_ticks``): no queueing, and the executor is never
+blocked by a solve. (A skipped tick leaves a gap the estimator's fixed-step model does
+not know of; at our solve times, about 10 ms of a 100 ms tick, it does not happen.)
+
+Inputs by role, each with a topic and a type parameter (profiles: ``profile:=uav_sim``,
+the default, or ``profile:=mavros``; any ``<role>_topic``/``<role>_type`` given overrides):
+
+| role | types |
+|---|---|
+| imu | sensor_msgs/Imu (FLU specific force and rates; its orientation is used when attitude_type is imu) |
+| attitude | geometry_msgs/QuaternionStamped, or ``imu`` (the Imu's orientation) |
+| gnss_velocity | geometry_msgs/TwistStamped: ``enu`` (x east, y north) or ``body_flu`` (rotated with the attitude) |
+| pitot | sensor_msgs/FluidPressure (differential pressure, Pa, converted with air_density) |
+| altitude | geometry_msgs/PointStamped (``point.z``) or std_msgs/Float64 (no header: stamped on arrival) |
+
+Outputs: ``airdata/air_data`` (AirData), ``airdata/aero_coefficients``,
+``airdata/status`` (EstimatorStatus), ``airdata/wind`` (geometry_msgs/
+TwistWithCovarianceStamped, ENU velocity of the air mass, as mavros' wind_estimation),
+``/diagnostics`` (1 Hz).
 """
+from __future__ import annotations
+
+import concurrent.futures
+import math
+import sys
+import threading
+
+import numpy as np
 import rclpy
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+from geometry_msgs.msg import PointStamped, QuaternionStamped, TwistStamped, TwistWithCovarianceStamped
 from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
+from rclpy.qos import qos_profile_sensor_data
+from sensor_msgs.msg import FluidPressure, Imu
+from std_msgs.msg import Float64
 
-from airdata_msgs.msg import EstimatorStatus
+from airdata_msgs.msg import AeroCoefficients, AirData, EstimatorStatus
+
+from .estimators import ESTIMATORS, make_estimator
+from .ros_inputs import (SampleAssembler, airspeed_from_differential_pressure, enu_to_ned, flu_to_frd,
+                         ned_to_enu, quaternion_enu_flu_to_euler_ned_frd)
+from .samples import rotation_nb
+from .settings import load_settings
+
+PROFILES = {
+    "uav_sim": {
+        "imu_topic": "imu", "attitude_topic": "attitude", "attitude_type": "quaternion_stamped",
+        "gnss_velocity_topic": "gnss/velocity", "gnss_velocity_frame": "enu",
+        "pitot_topic": "pitot/differential_pressure", "altitude_topic": "altitude", "altitude_type": "point_stamped",
+    },
+    "mavros": {
+        "imu_topic": "/mavros/imu/data", "attitude_topic": "/mavros/imu/data", "attitude_type": "imu",
+        "gnss_velocity_topic": "/mavros/global_position/raw/gps_vel", "gnss_velocity_frame": "enu",
+        "pitot_topic": "/mavros/imu/diff_pressure", "altitude_topic": "/mavros/global_position/rel_alt",
+        "altitude_type": "float64",
+    },
+}
+
+
+class ParameterError(ValueError):
+    user_error = True
+
+
+def _stamp(msg) -> float:
+    return msg.header.stamp.sec + 1e-9 * msg.header.stamp.nanosec
+
+
+def _to_time(t: float):
+    from builtin_interfaces.msg import Time
+    sec = int(math.floor(t))
+    return Time(sec=sec, nanosec=min(999_999_999, int(round((t - sec) * 1e9))))
 
 
 class EstimatorNode(Node):
     def __init__(self) -> None:
         super().__init__("estimator_node")
-        self.declare_parameter("status_period", 1.0)
-        self._pub = self.create_publisher(EstimatorStatus, "airdata/status", 10)
-        period = self.get_parameter("status_period").value
-        self._timer = self.create_timer(period, self._publish_status)
-        self.get_logger().info("estimator_node started (placeholder: no estimator runs yet)")
+        p = self.declare_parameter
+        p("profile", "uav_sim")  # uav_sim | mavros: default topics and types
+        p("estimator", "mhe")  # mhe | ekf
+        p("config", "default")  # estimator settings: preset name or YAML path
+        p("window", 0)  # MHE window L; 0: the config's
+        p("input_delay", 0.1)  # s: samples are formed this far behind the tick (sensor latency)
+        p("max_age", 0.5)  # s: oldest input used by zero-order hold; older inputs are stale
+        p("air_density", 1.225)  # kg/m^3, converts the pitot's differential pressure
+        p("frame_id", "map")  # ENU frame of the published wind
+        p("status_period", 1.0)  # s between /diagnostics messages
+        for role in ("imu", "attitude", "gnss_velocity", "pitot", "altitude"):
+            p(f"{role}_topic", "")
+        p("attitude_type", "")
+        p("gnss_velocity_frame", "")
+        p("altitude_type", "")
+        g = lambda name: self.get_parameter(name).value  # noqa: E731
 
-    def _publish_status(self) -> None:
-        msg = EstimatorStatus()
-        msg.header.stamp = self.get_clock().now().to_msg()
-        msg.estimator = "none"
-        msg.solver = "none"
-        msg.status_text = "placeholder"
-        self._pub.publish(msg)
+        profile = PROFILES.get(g("profile"))
+        if profile is None:
+            raise ParameterError(f"parameter 'profile' must be one of {', '.join(PROFILES)}, not '{g('profile')}'")
+        self.cfg = {k: (g(k) or v) for k, v in profile.items()}
+        if g("estimator") not in ESTIMATORS:
+            raise ParameterError(f"parameter 'estimator' must be one of {', '.join(ESTIMATORS)}")
+        checks = {"attitude_type": ("quaternion_stamped", "imu"), "gnss_velocity_frame": ("enu", "body_flu"),
+                  "altitude_type": ("point_stamped", "float64")}
+        for key, allowed in checks.items():
+            if self.cfg[key] not in allowed:
+                raise ParameterError(f"parameter '{key}' must be one of {', '.join(allowed)}, not '{self.cfg[key]}'")
+        settings = load_settings(g("config"), window=g("window") or None)
+        self.settings = settings
+        self.estimator = make_estimator(g("estimator"), settings)
+        self.period = settings.dt
+        self.input_delay = float(g("input_delay"))
+        self.rho = float(g("air_density"))
+        self.frame_id = g("frame_id")
+        self.assembler = SampleAssembler(max_age=float(g("max_age")))
+        self._body_velocities: list = []  # (stamp, FLU velocity) awaiting an attitude (body_flu frame)
+
+        qos = qos_profile_sensor_data
+        c = self.cfg
+        self.create_subscription(Imu, c["imu_topic"], self._on_imu, qos)
+        if c["attitude_type"] == "quaternion_stamped":
+            self.create_subscription(QuaternionStamped, c["attitude_topic"], self._on_attitude, qos)
+        elif c["attitude_topic"] != c["imu_topic"]:
+            self.create_subscription(Imu, c["attitude_topic"], self._on_imu_attitude, qos)
+        self.create_subscription(TwistStamped, c["gnss_velocity_topic"], self._on_velocity, qos)
+        self.create_subscription(FluidPressure, c["pitot_topic"], self._on_pitot, qos)
+        if c["altitude_type"] == "point_stamped":
+            self.create_subscription(PointStamped, c["altitude_topic"], self._on_altitude, qos)
+        else:
+            self.create_subscription(Float64, c["altitude_topic"], self._on_altitude_float, qos)
+
+        self.pub_air = self.create_publisher(AirData, "airdata/air_data", 10)
+        self.pub_coef = self.create_publisher(AeroCoefficients, "airdata/aero_coefficients", 10)
+        self.pub_status = self.create_publisher(EstimatorStatus, "airdata/status", 10)
+        self.pub_wind = self.create_publisher(TwistWithCovarianceStamped, "airdata/wind", 10)
+        self.pub_diag = self.create_publisher(DiagnosticArray, "/diagnostics", 10)
+
+        self._worker = concurrent.futures.ThreadPoolExecutor(max_workers=1)
+        self._busy = threading.Lock()
+        self.counts = {"ticks": 0, "skipped": 0, "starved": 0, "failures": 0}
+        self._last_missing: list[str] = []
+        self._last_estimate = None
+        self._last_sample_t = -math.inf
+        self.create_timer(self.period, self._tick)
+        self.create_timer(float(g("status_period")), self._publish_diagnostics)
+        self.get_logger().info(
+            f"estimator_node: {g('estimator')} (config {g('config')}, L = {settings.window}), profile "
+            f"{g('profile')}, inputs {c['imu_topic']}, {c['attitude_topic']}, {c['gnss_velocity_topic']}, "
+            f"{c['pitot_topic']}, {c['altitude_topic']}")
+
+    # --- inputs -------------------------------------------------------------------------
+    def _now(self) -> float:
+        return self.get_clock().now().nanoseconds * 1e-9
+
+    def _on_imu(self, msg: Imu) -> None:
+        t = _stamp(msg)
+        f = flu_to_frd([msg.linear_acceleration.x, msg.linear_acceleration.y, msg.linear_acceleration.z])
+        w = flu_to_frd([msg.angular_velocity.x, msg.angular_velocity.y, msg.angular_velocity.z])
+        self.assembler.buffers["imu"].add(t, (f[2], w[1]))
+        if self.cfg["attitude_type"] == "imu" and self.cfg["attitude_topic"] == self.cfg["imu_topic"]:
+            self._on_imu_attitude(msg)
+
+    def _on_imu_attitude(self, msg: Imu) -> None:
+        o = msg.orientation
+        self._add_attitude(_stamp(msg), (o.x, o.y, o.z, o.w))
+
+    def _on_attitude(self, msg: QuaternionStamped) -> None:
+        o = msg.quaternion
+        self._add_attitude(_stamp(msg), (o.x, o.y, o.z, o.w))
+
+    def _add_attitude(self, t: float, q) -> None:
+        if not (np.all(np.isfinite(q)) and abs(np.linalg.norm(q) - 1.0) < 0.1):
+            self.assembler.buffers["attitude"].add(t, (math.nan,) * 3)  # counted as rejected
+            return
+        self.assembler.buffers["attitude"].add(t, quaternion_enu_flu_to_euler_ned_frd(*q))
+        self._flush_body_velocities()
+
+    def _on_velocity(self, msg: TwistStamped) -> None:
+        v = (msg.twist.linear.x, msg.twist.linear.y, msg.twist.linear.z)
+        if self.cfg["gnss_velocity_frame"] == "enu":
+            self.assembler.buffers["gnss_velocity"].add(_stamp(msg), enu_to_ned(v))
+        else:
+            self._body_velocities.append((_stamp(msg), flu_to_frd(v)))
+            self._flush_body_velocities()
+
+    def _flush_body_velocities(self) -> None:
+        """Rotate body-frame velocities into NED once the attitude at their stamp is known."""
+        att = self.assembler.buffers["attitude"]
+        keep = []
+        for t, v_frd in self._body_velocities:
+            e = att.at(t)
+            if e is None and att.stats.last_stamp < t:
+                keep.append((t, v_frd))
+                continue
+            if e is not None:
+                self.assembler.buffers["gnss_velocity"].add(t, rotation_nb(*e).T @ v_frd)
+        self._body_velocities = keep[-50:]
+
+    def _on_pitot(self, msg: FluidPressure) -> None:
+        self.assembler.buffers["pitot"].add(_stamp(msg), (airspeed_from_differential_pressure(msg.fluid_pressure,
+                                                                                              self.rho),))
+
+    def _on_altitude(self, msg: PointStamped) -> None:
+        self.assembler.buffers["altitude"].add(_stamp(msg), (msg.point.z,))
+
+    def _on_altitude_float(self, msg: Float64) -> None:
+        self.assembler.buffers["altitude"].add(self._now(), (msg.data,))  # no header: stamp on arrival
+
+    # --- ticks --------------------------------------------------------------------------
+    def _tick(self) -> None:
+        now = self._now()
+        t = round((now - self.input_delay) / self.period) * self.period
+        if t <= self._last_sample_t + 1e-9:
+            return
+        if not self._busy.acquire(blocking=False):
+            self.counts["skipped"] += 1
+            return
+        sample, missing = self.assembler.sample(t)
+        self._last_missing = missing
+        if sample is None:
+            self.counts["starved"] += 1
+            self._busy.release()
+            return
+        self._last_sample_t = t
+        self._worker.submit(self._solve, sample)
+
+    def _solve(self, sample) -> None:
+        try:
+            est = self.estimator.step(sample)
+            self.counts["ticks"] += 1
+            if not est.solver.success:
+                self.counts["failures"] += 1
+            self._last_estimate = est
+            self._publish(est, sample)
+        except Exception as exc:  # never let a bad tick kill the worker silently
+            self.counts["failures"] += 1
+            self.get_logger().error(f"estimator step failed at t = {sample.t:.2f} s: {exc}")
+        finally:
+            self._busy.release()
+
+    def _publish(self, est, sample) -> None:
+        stamp = _to_time(est.t)
+        P = getattr(self.estimator, "P_hat", None)
+        if P is None:
+            P = getattr(self.estimator, "P", np.diag(self.settings.P0))
+        var_s = np.clip(np.diag(P)[3:6], 0.0, None)
+        var_t = np.clip(np.diag(P)[0:3], 0.0, None)
+
+        def cov_enu(var_ned):  # diagonal covariance, NED variances -> ENU (x, y swap)
+            return [float(v) for v in np.diag(np.abs(ned_to_enu(var_ned))).ravel()]
+
+        air = AirData()
+        air.header.stamp, air.header.frame_id = stamp, self.frame_id
+        air.airspeed, air.alpha_aero, air.alpha_wind, air.beta = est.airspeed, est.alpha_aero, est.alpha_wind, est.beta
+        air.airspeed_variance = air.alpha_aero_variance = air.alpha_wind_variance = air.beta_variance = -1.0
+        for vec, value in ((air.wind, est.wind), (air.wind_steady, est.p[0:3]), (air.wind_turbulent, est.x)):
+            vec.x, vec.y, vec.z = (float(v) for v in ned_to_enu(value))
+        air.wind_steady_covariance = cov_enu(var_s)
+        air.wind_turbulent_covariance = cov_enu(var_t)
+        air.wind_covariance = cov_enu(var_s + var_t)
+        excited = self._excitation() >= 0.5
+        air.airspeed_valid = air.alpha_valid = air.wind_valid = bool(est.valid)
+        air.beta_valid = bool(est.valid and excited)  # lateral wind is observable only in turns
+        self.pub_air.publish(air)
+
+        coef = AeroCoefficients()
+        coef.header.stamp = stamp
+        coef.k_cl0, coef.k_clalpha, coef.gamma = (float(v) for v in est.p[3:6])
+        coef.k_cl0_variance, coef.k_clalpha_variance, coef.gamma_variance = (float(v) ** 2 for v in est.p_std[3:6])
+        self.pub_coef.publish(coef)
+
+        wind = TwistWithCovarianceStamped()
+        wind.header.stamp, wind.header.frame_id = stamp, self.frame_id
+        wind.twist.twist.linear.x, wind.twist.twist.linear.y, wind.twist.twist.linear.z = (
+            air.wind.x, air.wind.y, air.wind.z)
+        cov = np.full(36, 0.0)
+        cov[[0, 7, 14]] = np.abs(ned_to_enu(var_s + var_t))
+        cov[[21, 28, 35]] = -1.0  # angular part unused
+        wind.twist.covariance = list(cov)
+        self.pub_wind.publish(wind)
+
+        self.pub_status.publish(self._status(est, stamp))
+
+    def _excitation(self) -> float:
+        ex = getattr(self.estimator, "excitation", None)
+        return float(ex()) if callable(ex) and len(getattr(self.estimator, "window", ())) > 1 else 0.0
+
+    def _status(self, est, stamp) -> EstimatorStatus:
+        st = EstimatorStatus()
+        st.header.stamp = stamp
+        st.estimator = self.estimator.name
+        st.solver = est.solver.name
+        st.return_status = 0 if est.solver.success else -1
+        st.status_text = est.solver.status
+        st.iterations = int(est.solver.iterations)
+        st.solve_time = float(est.solver.solve_time)
+        st.cost = float(est.solver.cost) if math.isfinite(est.solver.cost) else 0.0
+        st.window_length = int(self.settings.window) if self.estimator.name == "mhe" else 0
+        st.excitation = self._excitation()
+        st.excited = st.excitation >= 0.5
+        bufs = self.assembler.buffers.values()
+        st.ticks = self.counts["ticks"]
+        st.skipped_ticks = self.counts["skipped"] + self.counts["starved"]
+        st.rejected_inputs = sum(b.stats.rejected for b in bufs)
+        st.dropped_inputs = sum(b.stats.dropped for b in bufs)
+        st.solver_failures = self.counts["failures"]
+        return st
+
+    def _publish_diagnostics(self) -> None:
+        now = self._now()
+        arr = DiagnosticArray()
+        arr.header.stamp = _to_time(now)
+        for role, buf in self.assembler.buffers.items():
+            s = DiagnosticStatus(name=f"airdata: input {role}", hardware_id=self.cfg.get(f"{role}_topic", role))
+            age = buf.age(now)
+            rate = buf.stats.rate()
+            if buf.stats.received == 0:
+                s.level, s.message = DiagnosticStatus.ERROR, "no messages"
+            elif age > 4 * self.assembler.buffers[role].max_age:
+                s.level, s.message = DiagnosticStatus.ERROR, f"stale ({age:.1f} s)"
+            elif rate < 0.8 / self.period and role != "altitude":
+                s.level, s.message = DiagnosticStatus.WARN, f"slow ({rate:.1f} Hz)"
+            else:
+                s.level, s.message = DiagnosticStatus.OK, "ok"
+            s.values = [KeyValue(key="rate_hz", value=f"{rate:.2f}"), KeyValue(key="age_s", value=f"{age:.3f}"),
+                        KeyValue(key="received", value=str(buf.stats.received)),
+                        KeyValue(key="rejected", value=str(buf.stats.rejected)),
+                        KeyValue(key="dropped", value=str(buf.stats.dropped))]
+            arr.status.append(s)
+        est = self._last_estimate
+        s = DiagnosticStatus(name="airdata: estimator", hardware_id=self.estimator.name)
+        if est is None:
+            s.level = DiagnosticStatus.WARN
+            s.message = f"no estimate yet (missing: {', '.join(self._last_missing) or 'none'})"
+        else:
+            s.level = DiagnosticStatus.OK if est.solver.success and est.valid else DiagnosticStatus.WARN
+            s.message = est.solver.status
+            s.values = [KeyValue(key="solve_time_ms", value=f"{1e3 * est.solver.solve_time:.2f}"),
+                        KeyValue(key="iterations", value=str(est.solver.iterations)),
+                        KeyValue(key="excitation", value=f"{self._excitation():.2f}"),
+                        *[KeyValue(key=k, value=str(v)) for k, v in self.counts.items()]]
+        arr.status.append(s)
+        self.pub_diag.publish(arr)
+
+    def destroy_node(self):
+        self._worker.shutdown(wait=True)
+        return super().destroy_node()
 
 
 def main(args=None) -> None:
     rclpy.init(args=args)
-    node = EstimatorNode()
+    node, code = None, 0
     try:
+        node = EstimatorNode()
         rclpy.spin(node)
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
+    except Exception as exc:
+        if not getattr(exc, "user_error", False):
+            raise
+        sys.stderr.write(f"estimator_node: error: {exc}\n")  # a bad parameter: one line, exit 2
+        code = 2
     finally:
-        node.destroy_node()
+        if node is not None:
+            node.destroy_node()
         rclpy.try_shutdown()
+    sys.exit(code)

@@ -1,0 +1,159 @@
+"""The estimator node's input side without ROS: frame conversions and time alignment.
+
+**Frames (the one place where they are converted).** ROS messages follow REP-103: world
+ENU (x east, y north, z up), body FLU (x forward, y left, z up), quaternions (x, y, z, w)
+of FLU relative to ENU. The estimator core works in NED/FRD as the paper does.
+
+**Time.** Every input is buffered by its stamp. A sample at time t takes, per input,
+the linear interpolation between the last message at or before t and the first after
+it; if none has arrived after t yet, the last one before t, if it is at most ``max_age``
+old (zero-order hold). Nothing is ever taken from after t alone (no extrapolation,
+nothing "from the future"). Messages with NaN/Inf values, or stamped older than the
+newest of their input by more than ``max_age``, are rejected and counted.
+"""
+from __future__ import annotations
+
+import bisect
+import collections
+import dataclasses
+import math
+
+import numpy as np
+from scipy.spatial.transform import Rotation
+
+from .samples import Sample
+
+R_ENU_NED = np.array([[0.0, 1.0, 0.0], [1.0, 0.0, 0.0], [0.0, 0.0, -1.0]])  # its own inverse
+R_FLU_FRD = np.diag([1.0, -1.0, -1.0])  # its own inverse
+
+ROLES = ("imu", "attitude", "gnss_velocity", "pitot", "altitude")
+
+
+def enu_to_ned(v) -> np.ndarray:
+    return R_ENU_NED @ np.asarray(v, dtype=float)
+
+
+def ned_to_enu(v) -> np.ndarray:
+    return R_ENU_NED @ np.asarray(v, dtype=float)
+
+
+def flu_to_frd(v) -> np.ndarray:
+    return R_FLU_FRD @ np.asarray(v, dtype=float)
+
+
+def quaternion_enu_flu_to_euler_ned_frd(x: float, y: float, z: float, w: float) -> tuple[float, float, float]:
+    """Quaternion of FLU relative to ENU (ROS order) -> (roll, pitch, yaw) of FRD relative to NED."""
+    R_enu_flu = Rotation.from_quat([x, y, z, w]).as_matrix()
+    R_ned_frd = R_ENU_NED @ R_enu_flu @ R_FLU_FRD
+    yaw, pitch, roll = Rotation.from_matrix(R_ned_frd).as_euler("ZYX")
+    return float(roll), float(pitch), float(yaw)
+
+
+def airspeed_from_differential_pressure(dp: float, rho: float) -> float:
+    """Pitot reading u_r^m (m/s) from the differential pressure (Pa): sqrt(2 dp / rho), signed."""
+    return math.copysign(math.sqrt(2.0 * abs(dp) / rho), dp)
+
+
+def _wrap(a):
+    return (a + math.pi) % (2.0 * math.pi) - math.pi
+
+
+@dataclasses.dataclass
+class InputStats:
+    received: int = 0
+    rejected: int = 0
+    dropped: int = 0
+    last_stamp: float = -math.inf
+    arrival_times: collections.deque = dataclasses.field(default_factory=lambda: collections.deque(maxlen=50))
+
+    def rate(self) -> float:
+        """Message rate (Hz) over the recent stamps."""
+        ts = self.arrival_times
+        return (len(ts) - 1) / (ts[-1] - ts[0]) if len(ts) >= 2 and ts[-1] > ts[0] else 0.0
+
+
+class InputBuffer:
+    """Stamped values of one input role; ``angles`` marks entries interpolated on the circle."""
+
+    def __init__(self, size: int, angles: tuple[int, ...] = (), max_age: float = 0.5, capacity: int = 400):
+        self.size, self.angles, self.max_age = size, angles, max_age
+        self.stamps: collections.deque = collections.deque(maxlen=capacity)
+        self.values: collections.deque = collections.deque(maxlen=capacity)
+        self.stats = InputStats()
+
+    def add(self, stamp: float, values) -> bool:
+        """Buffer a message; False (and counted) if rejected."""
+        v = np.asarray(values, dtype=float).ravel()
+        self.stats.received += 1
+        if v.size != self.size or not np.all(np.isfinite(v)) or not math.isfinite(stamp):
+            self.stats.rejected += 1
+            return False
+        if self.stamps and stamp <= self.stamps[-1]:
+            if stamp < self.stamps[-1] - self.max_age or stamp == self.stamps[-1]:
+                self.stats.rejected += 1  # too old or a duplicate
+                return False
+            if len(self.stamps) == self.stamps.maxlen:
+                self.stamps.popleft()
+                self.values.popleft()
+                self.stats.dropped += 1
+            i = bisect.bisect(list(self.stamps), stamp)  # slightly out of order: insert in place
+            self.stamps.insert(i, stamp)
+            self.values.insert(i, v)
+        else:
+            if len(self.stamps) == self.stamps.maxlen:
+                self.stats.dropped += 1
+            self.stamps.append(stamp)
+            self.values.append(v)
+        self.stats.last_stamp = max(self.stats.last_stamp, stamp)
+        self.stats.arrival_times.append(stamp)
+        return True
+
+    def at(self, t: float) -> np.ndarray | None:
+        """The value at time t (see module doc), or None if it cannot be formed."""
+        if not self.stamps or self.stamps[0] > t:
+            return None
+        stamps = list(self.stamps)
+        i = bisect.bisect_right(stamps, t) - 1  # last at or before t
+        t0, v0 = stamps[i], self.values[i]
+        if i + 1 < len(stamps):
+            t1, v1 = stamps[i + 1], self.values[i + 1]
+            if t1 - t0 > 2.0 * self.max_age:
+                return None  # a gap: do not bridge it
+            f = (t - t0) / (t1 - t0)
+            d = v1 - v0
+            for k in self.angles:
+                d[k] = _wrap(d[k])
+            out = v0 + f * d
+            for k in self.angles:
+                out[k] = _wrap(out[k])
+            return out
+        return v0.copy() if t - t0 <= self.max_age else None
+
+    def age(self, now: float) -> float:
+        return now - self.stats.last_stamp
+
+
+class SampleAssembler:
+    """Buffers per role; ``sample(t)`` forms the estimator's sample, or says what is missing."""
+
+    def __init__(self, max_age: float = 0.5):
+        self.buffers = {
+            "imu": InputBuffer(2, max_age=max_age),  # (f_z FRD, q FRD)
+            "attitude": InputBuffer(3, angles=(0, 1, 2), max_age=max_age),  # roll, pitch, yaw (NED/FRD)
+            "gnss_velocity": InputBuffer(3, max_age=max_age),  # NED
+            "pitot": InputBuffer(1, max_age=max_age),  # u_r^m
+            "altitude": InputBuffer(1, max_age=max_age),  # h
+        }
+
+    def sample(self, t: float) -> tuple[Sample | None, list[str]]:
+        values, missing = {}, []
+        for role, buf in self.buffers.items():
+            v = buf.at(t)
+            if v is None:
+                missing.append(role)
+            values[role] = v
+        if missing:
+            return None, missing
+        imu, att, vel = values["imu"], values["attitude"], values["gnss_velocity"]
+        return Sample(t, float(imu[0]), float(imu[1]), tuple(vel), tuple(att), float(values["pitot"][0]),
+                      float(values["altitude"][0])), []

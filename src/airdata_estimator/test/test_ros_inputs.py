@@ -1,0 +1,63 @@
+"""The node's ROS-free input side: frame conversions and time alignment."""
+import math
+
+import numpy as np
+import pytest
+from scipy.spatial.transform import Rotation
+
+from airdata_estimator.ros_inputs import (InputBuffer, SampleAssembler, airspeed_from_differential_pressure,
+                                          enu_to_ned, flu_to_frd, quaternion_enu_flu_to_euler_ned_frd)
+
+
+def test_frames():
+    np.testing.assert_allclose(enu_to_ned([1.0, 2.0, 3.0]), [2.0, 1.0, -3.0])  # east, north, up -> N, E, D
+    np.testing.assert_allclose(flu_to_frd([1.0, 2.0, 3.0]), [1.0, -2.0, -3.0])
+    # level, nose north: ENU yaw 90 deg
+    q = Rotation.from_euler("ZYX", [math.pi / 2, 0.0, 0.0]).as_quat()
+    np.testing.assert_allclose(quaternion_enu_flu_to_euler_ned_frd(*q), [0.0, 0.0, 0.0], atol=1e-12)
+    # nose 10 deg up, right wing 20 deg down, heading east (NED yaw 90 deg = ENU yaw 0)
+    q = Rotation.from_euler("ZYX", [0.0, -math.radians(10), math.radians(20)]).as_quat()
+    np.testing.assert_allclose(quaternion_enu_flu_to_euler_ned_frd(*q),
+                               [math.radians(20), math.radians(10), math.pi / 2], atol=1e-12)
+
+
+def test_pitot_pressure():
+    assert airspeed_from_differential_pressure(0.5 * 1.225 * 18.0 ** 2, 1.225) == pytest.approx(18.0)
+    assert airspeed_from_differential_pressure(-0.5 * 1.225 * 4.0, 1.225) == pytest.approx(-2.0)
+
+
+def test_interpolation_no_extrapolation_and_hold():
+    b = InputBuffer(1, max_age=0.5)
+    for t in (0.0, 0.2, 0.4):
+        b.add(t, (10.0 * t,))
+    assert b.at(-0.1) is None  # before the first message: nothing
+    assert b.at(0.3)[0] == pytest.approx(3.0)  # interpolated
+    assert b.at(0.6)[0] == pytest.approx(4.0)  # latest-before, 0.2 s old: held
+    assert b.at(1.0) is None  # 0.6 s old: stale
+
+
+def test_angles_interpolate_across_pi_and_bad_messages_are_rejected():
+    b = InputBuffer(1, angles=(0,), max_age=0.5)
+    b.add(0.0, (math.pi - 0.1,))
+    b.add(0.1, (-math.pi + 0.1,))
+    assert abs(b.at(0.05)[0]) == pytest.approx(math.pi)
+    assert not b.add(0.2, (math.nan,))
+    assert not b.add(0.1, (0.0,))  # duplicate stamp
+    assert not b.add(-1.0, (0.0,))  # far too old
+    assert b.add(0.15, (-math.pi + 0.2,))  # slightly out of order: inserted
+    assert b.stats.rejected == 3 and b.stats.received == 6
+
+
+def test_sample_needs_every_role():
+    a = SampleAssembler()
+    sample, missing = a.sample(0.0)
+    assert sample is None and set(missing) == {"imu", "attitude", "gnss_velocity", "pitot", "altitude"}
+    for t in (0.0, 0.1):
+        a.buffers["imu"].add(t, (-9.8, 0.01))
+        a.buffers["attitude"].add(t, (0.0, 0.05, 1.0))
+        a.buffers["gnss_velocity"].add(t, (10.0, 5.0, 0.0))
+        a.buffers["pitot"].add(t, (17.0,))
+    a.buffers["altitude"].add(0.0, (100.0,))
+    sample, missing = a.sample(0.05)
+    assert missing == [] and sample.fz == pytest.approx(-9.8) and sample.h == 100.0
+    assert sample.euler == pytest.approx((0.0, 0.05, 1.0)) and sample.v_ned == pytest.approx((10.0, 5.0, 0.0))
