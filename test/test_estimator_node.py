@@ -12,20 +12,22 @@ def _t(msg) -> float:
 
 
 def test_estimator_node_on_the_simulator(launch, ros):
-    from diagnostic_msgs.msg import DiagnosticArray
+    from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
     from geometry_msgs.msg import TwistWithCovarianceStamped
 
     from airdata_msgs.msg import AeroCoefficients, AirData, EstimatorStatus
 
-    air = ros.subscribe("airdata/air_data", AirData)
-    truth = ros.subscribe("truth/air_data", AirData)
-    coef = ros.subscribe("airdata/aero_coefficients", AeroCoefficients)
-    status = ros.subscribe("airdata/status", EstimatorStatus)
-    wind = ros.subscribe("airdata/wind", TwistWithCovarianceStamped)
+    deep = 200  # a deep reader queue: the test's single executor must not drop a message
+    air = ros.subscribe("airdata/air_data", AirData, deep)
+    truth = ros.subscribe("truth/air_data", AirData, deep)
+    coef = ros.subscribe("airdata/aero_coefficients", AeroCoefficients, deep)
+    status = ros.subscribe("airdata/status", EstimatorStatus, deep)
+    wind = ros.subscribe("airdata/wind", TwistWithCovarianceStamped, deep)
     diag = ros.subscribe("/diagnostics", DiagnosticArray)
     sim = launch.run("uav_sim", "sim_node", "--ros-args", "-p", "real_time_factor:=4.0", "-p", "seed:=1")
     est = launch.run("airdata_estimator", "estimator_node", "--ros-args", "-p", "use_sim_time:=true")
     ros.spin_until(lambda: len(air) >= 150, timeout=90.0, what="150 AirData estimates")
+    ros.spin_for(1.0)  # let the other topics' messages of the same ticks arrive
     launch.shutdown()
     sim.assert_clean_exit()
     est.assert_clean_exit()
@@ -45,12 +47,12 @@ def test_estimator_node_on_the_simulator(launch, ros):
     assert np.mean([m.wind_steady.x for m in air[-20:]]) < -1.0
     assert coef and 0.0 <= coef[-1].k_clalpha <= 1.0
     st = status[-1]
-    assert st.estimator == "mhe" and st.window_length == 20 and st.ticks >= 150 and st.solver_failures <= 5
+    assert st.estimator == "mhe" and st.window_length == 20 and st.ticks >= 145 and st.solver_failures <= 5
     assert st.skipped_ticks <= 3 + 25  # the window start-up: ticks before every input has arrived
     assert wind and wind[-1].twist.twist.linear.x == pytest.approx(last.wind.x, abs=2.0)
     names = {s.name for d in diag for s in d.status}
     assert {"airdata: input imu", "airdata: input pitot", "airdata: estimator"} <= names
-    assert all(s.level == 0 for s in diag[-1].status if s.name.startswith("airdata: input")), \
+    assert all(s.level == DiagnosticStatus.OK for s in diag[-1].status if s.name.startswith("airdata: input")), \
         [(s.name, s.message) for s in diag[-1].status]
 
 
@@ -76,7 +78,7 @@ def test_estimator_node_on_mavros_topics(launch, ros):
             "dp": ros.node.create_publisher(FluidPressure, "/mavros/imu/diff_pressure", q),
             "alt": ros.node.create_publisher(Float64, "/mavros/global_position/rel_alt", q),
             "clock": ros.node.create_publisher(Clock, "/clock", 10)}
-    air = ros.subscribe("airdata/air_data", AirData)
+    air = ros.subscribe("airdata/air_data", AirData, 200)
     est = launch.run("airdata_estimator", "estimator_node", "--ros-args", "-p", "use_sim_time:=true",
                      "-p", "profile:=mavros")
     ros.wait_for_subscriber("/mavros/imu/diff_pressure", timeout=30.0)

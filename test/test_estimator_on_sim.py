@@ -64,10 +64,11 @@ def test_estimates_respect_the_parameter_bounds(noise_free_run):
 
 # The first 200 s of the paper scenario, seed 0, evaluated over 100-200 s. The run is
 # deterministic, so these are the full 700 s run's own numbers over the same 100 s
-# (measured 2026-12-12: MHE alpha_aero 0.809 deg, alpha_wind 1.210 deg, airspeed 0.041 m/s,
-# beta 2.695 deg; EKF 1.611, 1.748, 0.059, 2.521), plus 15 % for platform differences in
-# the solver's floating point. The full run's 100-700 s figures are in README.md.
-REGRESSION = {"alpha_aero_deg": 0.809, "alpha_wind_deg": 1.210, "airspeed_mps": 0.041, "beta_deg": 2.695}
+# (measured 2026-12-12 with the default config: MHE alpha_aero 0.268 deg, alpha_wind
+# 0.474 deg, airspeed 0.024 m/s, beta 2.002 deg; EKF 1.611, 1.748, 0.059, 2.521), plus 15 %
+# for platform differences in the solver's floating point. The full run's 100-700 s
+# figures are in README.md.
+REGRESSION = {"alpha_aero_deg": 0.268, "alpha_wind_deg": 0.474, "airspeed_mps": 0.024, "beta_deg": 2.002}
 
 
 @pytest.fixture(scope="module")

@@ -7,8 +7,9 @@ rejection of bad or old data. Frames and time alignment: ``ros_inputs.py``.
 Each tick (``rate`` Hz on the node clock: simulation time with ``use_sim_time``) a
 sample is formed at ``tick time - input_delay`` from the buffered inputs (interpolated,
 never extrapolated) and handed to a worker thread that runs one estimator step and
-publishes. If the worker is still busy with the previous tick, the tick is skipped and
-counted (``EstimatorStatus.skipped_ticks``): no queueing, and the executor is never
+publishes (a tick whose timer fired late also forms the sample times it missed, so the
+estimator's 10 Hz grid stays uniform). If the worker is still busy with the previous
+tick, the tick is skipped and counted (``EstimatorStatus.skipped_ticks``): no queueing, and the executor is never
 blocked by a solve. (A skipped tick leaves a gap the estimator's fixed-step model does
 not know of; at our solve times, about 10 ms of a 100 ms tick, it does not happen.)
 
@@ -223,26 +224,38 @@ class EstimatorNode(Node):
         if not self._busy.acquire(blocking=False):
             self.counts["skipped"] += 1
             return
-        sample, missing = self.assembler.sample(t)
-        self._last_missing = missing
-        if sample is None:
-            self.counts["starved"] += 1
+        # Normally one new sample time per tick; when the timer fired late (the clock
+        # jumped), the sample times it missed are formed too, so the estimator's grid stays
+        # uniform (at most 5; beyond that the gap is left and counted as starved).
+        first = self._last_sample_t + self.period if math.isfinite(self._last_sample_t) else t
+        first = max(first, t - 4 * self.period)
+        times = [first + k * self.period for k in range(int(round((t - first) / self.period)) + 1)]
+        samples = []
+        for ts in times:
+            sample, missing = self.assembler.sample(round(ts, 9))
+            self._last_missing = missing
+            if sample is None:
+                self.counts["starved"] += 1
+            else:
+                samples.append(sample)
+        if not samples:
             self._busy.release()
             return
         self._last_sample_t = t
-        self._worker.submit(self._solve, sample)
+        self._worker.submit(self._solve, samples)
 
-    def _solve(self, sample) -> None:
+    def _solve(self, samples) -> None:
         try:
-            est = self.estimator.step(sample)
-            self.counts["ticks"] += 1
-            if not est.solver.success:
-                self.counts["failures"] += 1
-            self._last_estimate = est
-            self._publish(est, sample)
+            for sample in samples:
+                est = self.estimator.step(sample)
+                self.counts["ticks"] += 1
+                if not est.solver.success:
+                    self.counts["failures"] += 1
+                self._last_estimate = est
+                self._publish(est, sample)
         except Exception as exc:  # never let a bad tick kill the worker silently
             self.counts["failures"] += 1
-            self.get_logger().error(f"estimator step failed at t = {sample.t:.2f} s: {exc}")
+            self.get_logger().error(f"estimator step failed at t = {samples[-1].t:.2f} s: {exc}")
         finally:
             self._busy.release()
 
