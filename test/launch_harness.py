@@ -235,5 +235,9 @@ class RosTestEnv:
         self.spin_until(lambda: len(received) >= count, timeout, f"{count} message(s) on {topic}")
         return received
 
+    def wait_for_node(self, name: str, timeout: float = 20.0) -> None:
+        """Wait until a node of this name is in the ROS graph (discovery can lag its data)."""
+        self.spin_until(lambda: name in self.node_names(), timeout, f"node {name} in the graph")
+
     def node_names(self) -> list[str]:
         return [name for name, _ns in self.node.get_node_names_and_namespaces()]

@@ -54,9 +54,9 @@ def test_airdata_roundtrip_between_processes(launch, ros):
     echo.assert_clean_exit()
 
 
-def _status_type():
-    from airdata_msgs.msg import EstimatorStatus
-    return EstimatorStatus
+def _diagnostics_type():
+    from diagnostic_msgs.msg import DiagnosticArray
+    return DiagnosticArray
 
 
 def _clock_type():
@@ -66,26 +66,26 @@ def _clock_type():
 
 @pytest.mark.parametrize("package, executable, topic, msg_type", [
     ("uav_sim", "sim_node", "/clock", _clock_type),
-    ("airdata_estimator", "estimator_node", "airdata/status", _status_type),
+    ("airdata_estimator", "estimator_node", "/diagnostics", _diagnostics_type),
 ])
 def test_package_node_starts_as_ros2_run_would(launch, ros, package, executable, topic, msg_type):
     proc = launch.run(package, executable)
     assert proc.cmd[0].endswith(f"install/{package}/lib/{package}/{executable}")
     ros.wait_for_messages(topic, msg_type(), count=1, timeout=30.0)
-    assert executable in ros.node_names()
+    ros.wait_for_node(executable)
     launch.shutdown()
     proc.assert_clean_exit()
 
 
 def test_airdata_run_forwards_ros_args(launch, ros):
     """`./airdata run` passes --ros-args on: a remapped name and a parameter take effect."""
-    from airdata_msgs.msg import EstimatorStatus
+    from diagnostic_msgs.msg import DiagnosticArray
 
     proc = launch.start([str(ROOT / "airdata"), "run", "airdata_estimator", "estimator_node",
                          "--ros-args", "-r", "__node:=renamed_estimator",
                          "-p", "status_period:=0.1"], name="airdata-run")
-    msgs = ros.wait_for_messages("airdata/status", EstimatorStatus, count=6, timeout=30.0)
-    assert "renamed_estimator" in ros.node_names()
+    msgs = ros.wait_for_messages("/diagnostics", DiagnosticArray, count=6, timeout=30.0)
+    ros.wait_for_node("renamed_estimator")
     stamps = [m.header.stamp.sec + 1e-9 * m.header.stamp.nanosec for m in msgs[-5:]]
     period = (stamps[-1] - stamps[0]) / 4
     assert period == pytest.approx(0.1, abs=0.05)  # the parameter, not the 1 s default

@@ -70,10 +70,10 @@ def main(args: argparse.Namespace) -> int:
     rclpy.init()
     node = rclpy.create_node("airdata_demo")
     data = {k: {} for k in ("est", "coef", "truth", "att", "vel", "pitot")}
-    node.create_subscription(AirData, "airdata/air_data", lambda m: data["est"].__setitem__(round(_t(m), 3), m), 50)
+    node.create_subscription(AirData, "airdata/air_data", lambda m: data["est"].__setitem__(round(_t(m), 3), m), 500)
     node.create_subscription(AeroCoefficients, "airdata/aero_coefficients",
-                             lambda m: data["coef"].__setitem__(round(_t(m), 3), m), 50)
-    node.create_subscription(AirData, "truth/air_data", lambda m: data["truth"].__setitem__(round(_t(m), 3), m), 50)
+                             lambda m: data["coef"].__setitem__(round(_t(m), 3), m), 500)
+    node.create_subscription(AirData, "truth/air_data", lambda m: data["truth"].__setitem__(round(_t(m), 3), m), 500)
     q = qos_profile_sensor_data
     node.create_subscription(Imu, "imu", lambda m: data["att"].__setitem__(round(_t(m), 3), m.orientation), q)
     node.create_subscription(TwistStamped, "gnss/velocity",
