@@ -42,14 +42,18 @@ def test_setup_is_idempotent_and_fast_when_nothing_changed():
     assert "installing" not in result.stdout + result.stderr
 
 
-def test_demo_runs_live_and_prints_the_table():
-    result = subprocess.run([str(ROOT / "airdata"), "demo", "--duration", "110", "--skip", "60", "--rtf", "8"],
-                            capture_output=True, text=True, timeout=300)
+def test_demo_runs_live_and_prints_the_table(tmp_path):
+    import json
+    result = subprocess.run([str(ROOT / "airdata"), "demo", "--duration", "110", "--skip", "60", "--rtf", "8",
+                             "--out", str(tmp_path / "demo")], capture_output=True, text=True, timeout=300)
     assert result.returncode == 0, result.stdout + result.stderr
     out = result.stdout
     assert "t   20.0 s | airspeed" in out and "RMSE after the first 60 s" in out
     assert "alpha_aero_deg" in out and "baseline" in out
     assert "sim_node 0, estimator_node 0" in out
+    metrics = json.loads((tmp_path / "demo" / "metrics.json").read_text())
+    assert set(metrics) >= {"skip_s", "rmse", "baselines"} and metrics["skip_s"] == 60.0
+    assert len(list((tmp_path / "demo").glob("fig*.png"))) == 6
 
 
 @pytest.fixture(scope="module")

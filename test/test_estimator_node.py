@@ -24,31 +24,39 @@ def test_estimator_node_on_the_simulator(launch, ros):
     status = ros.subscribe("airdata/status", EstimatorStatus, deep)
     wind = ros.subscribe("airdata/wind", TwistWithCovarianceStamped, deep)
     diag = ros.subscribe("/diagnostics", DiagnosticArray)
-    sim = launch.run("uav_sim", "sim_node", "--ros-args", "-p", "real_time_factor:=4.0", "-p", "seed:=1")
+    # 5x real time: at 10x this 2-core machine cannot run 100 MHE solves a second beside the
+    # simulator and this test, and the node (rightly) skips ticks; see README, estimator_node
+    sim = launch.run("uav_sim", "sim_node", "--ros-args", "-p", "real_time_factor:=5.0", "-p", "seed:=1")
     est = launch.run("airdata_estimator", "estimator_node", "--ros-args", "-p", "use_sim_time:=true")
-    ros.spin_until(lambda: len(air) >= 150, timeout=90.0, what="150 AirData estimates")
+    ros.spin_until(lambda: air and _t(air[-1]) >= 130.0, timeout=150.0, what="estimates up to 130 s of sim time")
     ros.spin_for(1.0)  # let the other topics' messages of the same ticks arrive
     launch.shutdown()
     sim.assert_clean_exit()
     est.assert_clean_exit()
 
     stamps = np.array([_t(m) for m in air])
-    assert np.allclose(np.diff(stamps), 0.1, atol=1e-6), "one estimate per 0.1 s of simulation time"
+    steps = np.round(np.diff(stamps) / 0.1)
+    assert np.all(np.abs(np.diff(stamps) - 0.1 * steps) < 1e-6), "estimates on the 10 Hz grid of simulation time"
+    assert np.mean(steps == 1) > 0.95, "one estimate per 0.1 s of simulation time (a few skipped ticks allowed)"
+    missed = int(np.sum(steps - 1))
     assert {m.header.frame_id for m in air} == {"map"}
     last = air[-1]
     assert all(math.isfinite(v) for v in (last.airspeed, last.alpha_aero, last.alpha_wind, last.beta, last.wind.x))
     assert last.airspeed_valid and last.wind_valid
     by_stamp = {round(_t(m), 3): m for m in truth}
-    pairs = [(m, by_stamp[round(_t(m), 3)]) for m in air[50:] if round(_t(m), 3) in by_stamp]
-    assert len(pairs) > 50
+    pairs = [(m, by_stamp[round(_t(m), 3)]) for m in air if round(_t(m), 3) in by_stamp and _t(m) >= 100.0]
+    assert len(pairs) > 200
+    # after 100 s of simulation time: airspeed within 0.5 m/s, alpha within 1 deg (every tick)
     err_va = np.array([a.airspeed - b.airspeed for a, b in pairs])
-    assert np.sqrt(np.mean(err_va ** 2)) < 0.5  # live estimates track the truth
+    err_alpha = np.degrees([a.alpha_aero - b.alpha_aero for a, b in pairs])
+    assert np.max(np.abs(err_va)) < 0.5 and np.max(np.abs(err_alpha)) < 1.0, (np.max(np.abs(err_va)),
+                                                                               np.max(np.abs(err_alpha)))
     # ENU wind (the air moves west in a wind from the east): the estimate's steady wind heads there
     assert np.mean([m.wind_steady.x for m in air[-20:]]) < -1.0
     assert coef and 0.0 <= coef[-1].k_clalpha <= 1.0
     st = status[-1]
-    assert st.estimator == "mhe" and st.window_length == 20 and st.ticks >= 145 and st.solver_failures <= 5
-    assert st.skipped_ticks <= 3 + 25  # the window start-up: ticks before every input has arrived
+    assert st.estimator == "mhe" and st.window_length == 20 and st.ticks >= 0.9 * len(air) and st.solver_failures <= 5
+    assert st.skipped_ticks >= missed  # every tick without an estimate is counted
     assert wind and wind[-1].twist.twist.linear.x == pytest.approx(last.wind.x, abs=2.0)
     names = {s.name for d in diag for s in d.status}
     assert {"airdata: input imu", "airdata: input pitot", "airdata: estimator"} <= names
@@ -56,53 +64,107 @@ def test_estimator_node_on_the_simulator(launch, ros):
         [(s.name, s.message) for s in diag[-1].status]
 
 
-def test_estimator_node_on_mavros_topics(launch, ros):
-    """The mavros profile: Imu (orientation FLU->ENU), gps_vel (ENU), diff_pressure (Pa),
-    rel_alt (Float64, no header), fed from a simulated flight on an accelerated /clock."""
-    from geometry_msgs.msg import TwistStamped
-    from rosgraph_msgs.msg import Clock
-    from rclpy.qos import qos_profile_sensor_data
-    from sensor_msgs.msg import FluidPressure, Imu
-    from std_msgs.msg import Float64
+class FlightPublisher:
+    """Publishes a simulated flight as sensor topics, on an accelerated /clock from the test."""
 
-    from airdata_msgs.msg import AirData
+    def __init__(self, ros, profile: str):
+        from geometry_msgs.msg import PointStamped, QuaternionStamped, TwistStamped
+        from rclpy.qos import qos_profile_sensor_data as q
+        from rosgraph_msgs.msg import Clock
+        from sensor_msgs.msg import FluidPressure, Imu
+        from std_msgs.msg import Float64
+
+        self.ros, self.profile = ros, profile
+        node = ros.node
+        if profile == "mavros":
+            self.topics = {"imu": "/mavros/imu/data", "vel": "/mavros/global_position/raw/gps_vel",
+                           "dp": "/mavros/imu/diff_pressure", "alt": "/mavros/global_position/rel_alt"}
+            self.pub = {"imu": node.create_publisher(Imu, self.topics["imu"], q),
+                        "alt": node.create_publisher(Float64, self.topics["alt"], q)}
+        else:
+            self.topics = {"imu": "imu", "att": "attitude", "vel": "gnss/velocity",
+                           "dp": "pitot/differential_pressure", "alt": "altitude"}
+            self.pub = {"imu": node.create_publisher(Imu, "imu", q),
+                        "att": node.create_publisher(QuaternionStamped, "attitude", q),
+                        "alt": node.create_publisher(PointStamped, "altitude", q)}
+        self.pub["vel"] = node.create_publisher(TwistStamped, self.topics["vel"], q)
+        self.pub["dp"] = node.create_publisher(FluidPressure, self.topics["dp"], q)
+        self.clock = node.create_publisher(Clock, "/clock", 10)
+
+    def publish(self, s, skip=(), nan=(), stamp_offset=None) -> None:
+        """One sample; ``skip``: topics left out; ``nan``: topics sent with NaN values;
+        ``stamp_offset``: {topic: seconds} added to the stamps of those topics."""
+        from builtin_interfaces.msg import Time
+        from geometry_msgs.msg import PointStamped, QuaternionStamped, TwistStamped
+        from rosgraph_msgs.msg import Clock
+        from sensor_msgs.msg import FluidPressure, Imu
+        from std_msgs.msg import Float64
+
+        from uav_sim.ros_frames import euler_ned_frd_to_quaternion_enu_flu, frd_to_flu, ned_to_enu
+
+        def stamp(topic):
+            t = s.t + (stamp_offset or {}).get(topic, 0.0)
+            return Time(sec=int(t // 1), nanosec=int(round((t % 1) * 1e9)) % 1_000_000_000)
+
+        r = s.reading
+        bad = float("nan")
+        self.clock.publish(Clock(clock=stamp("clock")))
+        q = euler_ned_frd_to_quaternion_enu_flu(*r.attitude)
+        if "imu" not in skip:
+            imu = Imu()
+            imu.header.stamp, imu.header.frame_id = stamp("imu"), "base_link"
+            imu.orientation.x, imu.orientation.y, imu.orientation.z, imu.orientation.w = q
+            f = frd_to_flu(r.accel) * (bad if "imu" in nan else 1.0)
+            imu.linear_acceleration.x, imu.linear_acceleration.y, imu.linear_acceleration.z = f
+            imu.angular_velocity.x, imu.angular_velocity.y, imu.angular_velocity.z = frd_to_flu(r.gyro)
+            self.pub["imu"].publish(imu)
+        if "att" in self.pub and "att" not in skip:
+            att = QuaternionStamped()
+            att.header.stamp, att.header.frame_id = stamp("att"), "map"
+            att.quaternion.x, att.quaternion.y, att.quaternion.z, att.quaternion.w = q
+            self.pub["att"].publish(att)
+        if "vel" not in skip:
+            vel = TwistStamped()
+            vel.header.stamp = stamp("vel")
+            vel.twist.linear.x, vel.twist.linear.y, vel.twist.linear.z = ned_to_enu(r.gnss_velocity)
+            self.pub["vel"].publish(vel)
+        if "dp" not in skip:
+            dp = FluidPressure()
+            dp.header.stamp = stamp("dp")
+            dp.fluid_pressure = bad if "dp" in nan else 0.5 * 1.225 * r.pitot * abs(r.pitot)
+            self.pub["dp"].publish(dp)
+        if "alt" not in skip:
+            if self.profile == "mavros":
+                self.pub["alt"].publish(Float64(data=float(r.altitude)))
+            else:
+                alt = PointStamped()
+                alt.header.stamp = stamp("alt")
+                alt.point.z = float(r.altitude)
+                self.pub["alt"].publish(alt)
+
+
+def _flight(seed: int, duration: float):
     from uav_sim.airframe import load_airframe
-    from uav_sim.ros_frames import euler_ned_frd_to_quaternion_enu_flu, frd_to_flu, ned_to_enu
     from uav_sim.scenarios import get_scenario
     from uav_sim.simulator import SimConfig, Simulator
 
-    samples = Simulator(load_airframe("x8"), get_scenario("paper"), SimConfig(seed=2)).run(40.0)[1:]
-    q = qos_profile_sensor_data
-    pubs = {"imu": ros.node.create_publisher(Imu, "/mavros/imu/data", q),
-            "vel": ros.node.create_publisher(TwistStamped, "/mavros/global_position/raw/gps_vel", q),
-            "dp": ros.node.create_publisher(FluidPressure, "/mavros/imu/diff_pressure", q),
-            "alt": ros.node.create_publisher(Float64, "/mavros/global_position/rel_alt", q),
-            "clock": ros.node.create_publisher(Clock, "/clock", 10)}
+    return Simulator(load_airframe("x8"), get_scenario("paper"), SimConfig(seed=seed)).run(duration)[1:]
+
+
+def test_estimator_node_on_mavros_topics(launch, ros):
+    """The mavros profile: Imu (orientation FLU->ENU), gps_vel (ENU), diff_pressure (Pa),
+    rel_alt (Float64, no header), fed from a simulated flight on an accelerated /clock."""
+    from airdata_msgs.msg import AirData
+
+    samples = _flight(2, 40.0)
+    flight = FlightPublisher(ros, "mavros")
     air = ros.subscribe("airdata/air_data", AirData, 200)
     est = launch.run("airdata_estimator", "estimator_node", "--ros-args", "-p", "use_sim_time:=true",
                      "-p", "profile:=mavros")
     ros.wait_for_subscriber("/mavros/imu/diff_pressure", timeout=30.0)
     ros.spin_for(1.0)
-    from builtin_interfaces.msg import Time
     for s in samples:
-        stamp = Time(sec=int(s.t), nanosec=int(round((s.t - int(s.t)) * 1e9)) % 1_000_000_000)
-        r = s.reading
-        imu = Imu()
-        imu.header.stamp, imu.header.frame_id = stamp, "base_link"
-        qx, qy, qz, qw = euler_ned_frd_to_quaternion_enu_flu(*r.attitude)
-        imu.orientation.x, imu.orientation.y, imu.orientation.z, imu.orientation.w = qx, qy, qz, qw
-        imu.linear_acceleration.x, imu.linear_acceleration.y, imu.linear_acceleration.z = frd_to_flu(r.accel)
-        imu.angular_velocity.x, imu.angular_velocity.y, imu.angular_velocity.z = frd_to_flu(r.gyro)
-        vel = TwistStamped()
-        vel.header.stamp = stamp
-        vel.twist.linear.x, vel.twist.linear.y, vel.twist.linear.z = ned_to_enu(r.gnss_velocity)
-        dp = FluidPressure()
-        dp.header.stamp, dp.fluid_pressure = stamp, 0.5 * 1.225 * r.pitot * abs(r.pitot)
-        pubs["clock"].publish(Clock(clock=stamp))
-        pubs["imu"].publish(imu)
-        pubs["vel"].publish(vel)
-        pubs["dp"].publish(dp)
-        pubs["alt"].publish(Float64(data=float(r.altitude)))
+        flight.publish(s)
         ros.spin_for(0.02)
     ros.spin_for(1.0)
     launch.shutdown()
@@ -111,3 +173,48 @@ def test_estimator_node_on_mavros_topics(launch, ros):
     truth = {round(s.t, 3): s for s in samples}
     err = [m.airspeed - truth[round(_t(m), 3)].airspeed for m in air[100:] if round(_t(m), 3) in truth]
     assert len(err) > 100 and np.sqrt(np.mean(np.square(err))) < 0.5
+
+
+def test_estimator_node_survives_bad_input(launch, ros):
+    """NaN fields, stale and backwards stamps, a topic silent for 5 s, and a clock that jumps
+    back (a simulator restart): the node stays up, counts it, never publishes NaN, recovers."""
+    from airdata_msgs.msg import AirData, EstimatorStatus
+
+    samples = _flight(3, 60.0)
+    flight = FlightPublisher(ros, "uav_sim")
+    air = ros.subscribe("airdata/air_data", AirData, 500)
+    status = ros.subscribe("airdata/status", EstimatorStatus, 500)
+    est = launch.run("airdata_estimator", "estimator_node", "--ros-args", "-p", "use_sim_time:=true")
+    ros.wait_for_subscriber("pitot/differential_pressure", timeout=30.0)
+    ros.spin_for(1.0)
+
+    def play(part, **faults_at):
+        for s in part:
+            faults = {k: f(s.t) for k, f in faults_at.items()}
+            flight.publish(s, skip=faults.get("skip", ()), nan=faults.get("nan", ()),
+                           stamp_offset=faults.get("offset"))
+            ros.spin_for(0.015)
+
+    play(samples[:400],
+         nan=lambda t: ("imu",) if 10.0 <= t < 11.0 else ("dp",) if 12.0 <= t < 12.5 else (),
+         offset=lambda t: {"dp": -3.0} if 15.0 <= t < 16.0 else {"vel": -0.05} if 17.0 <= t < 18.0 else {},
+         skip=lambda t: ("vel",) if 25.0 <= t < 30.0 else ())
+    ros.spin_for(0.5)
+    before_restart = len(air)
+    play(samples[:200])  # the clock jumps back to 0.1 s: a simulator restart
+    ros.spin_for(1.0)
+    assert est.is_running()
+    launch.shutdown()
+    est.assert_clean_exit()
+
+    assert all(math.isfinite(v) for m in air for v in (m.airspeed, m.alpha_aero, m.alpha_wind, m.beta,
+                                                        m.wind.x, m.wind.y, m.wind.z))
+    stamps = np.array([_t(m) for m in air[:before_restart]])
+    # the 5 s without GNSS velocity leaves a hole (no estimate from a stale input) ...
+    assert not np.any((stamps > 26.0) & (stamps < 29.5))
+    # ... and estimates resume within a window (2 s) after it returns
+    assert np.any((stamps >= 30.0) & (stamps <= 32.0))
+    st = status[-1]
+    assert st.rejected_inputs >= 10 and st.skipped_ticks >= 40 and st.resets >= 1
+    # after the restart the estimates start again from the new clock
+    assert any(_t(m) < 20.0 for m in air[before_restart:])

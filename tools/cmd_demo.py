@@ -4,7 +4,8 @@ Starts uav_sim's ``sim_node`` (the X8 on the paper's mission, wind 6 m/s from 90
 faster than real time and airdata_estimator's ``estimator_node`` on its topics (as
 ``ros2 run`` would, on a private ROS domain confined to this machine), prints the live
 estimates beside the truth every 20 s of flight, and at the end the RMSE table beside the
-trivial baselines and the paper. ``--plots DIR`` also writes figures 5-10.
+trivial baselines and the paper. ``--out DIR`` also writes ``DIR/metrics.json`` (the
+schema of ``evaluate --json``) and figures 5-10 as PNG.
 """
 from __future__ import annotations
 
@@ -27,7 +28,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--seed", type=int, default=0)
     parser.add_argument("--estimator", default="mhe", choices=("mhe", "ekf"))
     parser.add_argument("--skip", type=float, default=100.0, help="seconds left out of the RMSE (default 100)")
-    parser.add_argument("--plots", help="folder for PNG figures 5-10")
+    parser.add_argument("--out", help="folder for metrics.json (the schema of evaluate --json) and figures 5-10")
 
 
 class DemoError(Exception):
@@ -41,6 +42,11 @@ def _t(msg) -> float:
 def main(args: argparse.Namespace) -> int:
     if not (args.duration > args.skip >= 0.0 and args.rtf > 0.0):
         raise DemoError("need --duration > --skip >= 0 and --rtf > 0")
+    if args.out:
+        try:
+            pathlib.Path(args.out).mkdir(parents=True, exist_ok=True)
+        except OSError as exc:
+            raise DemoError(f"cannot create {args.out}: {exc.strerror}") from None
     domain = str(random.Random(os.getpid()).randint(101, 200))
     os.environ.update(ROS_DOMAIN_ID=domain, ROS_AUTOMATIC_DISCOVERY_RANGE="LOCALHOST", PYTHONUNBUFFERED="1")
     import numpy as np
@@ -145,8 +151,13 @@ def main(args: argparse.Namespace) -> int:
                   {k: np.asarray(v, float) for k, v in tru.items()}, args.skip)
     print()
     print(format_table(ev, args.estimator))
-    if args.plots:
+    if args.out:
+        import json
+
         from airdata_estimator.plots import write_plots
-        print(f"plots: {len(write_plots({args.estimator: ev}, pathlib.Path(args.plots)))} PNG files in {args.plots}")
+        out = pathlib.Path(args.out)
+        out.mkdir(parents=True, exist_ok=True)
+        (out / "metrics.json").write_text(json.dumps(ev.as_json(), indent=2))
+        print(f"demo: {out / 'metrics.json'} and {len(write_plots({args.estimator: ev}, out))} PNG figures in {out}")
     print(f"demo: nodes exited with {', '.join(f'{n} {c}' for n, c in codes)}")
     return 0 if all(c == 0 for _, c in codes) else 1

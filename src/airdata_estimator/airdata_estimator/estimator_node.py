@@ -116,7 +116,8 @@ class EstimatorNode(Node):
                 raise ParameterError(f"parameter '{key}' must be one of {', '.join(allowed)}, not '{self.cfg[key]}'")
         settings = load_settings(g("config"), window=g("window") or None)
         self.settings = settings
-        self.estimator = make_estimator(g("estimator"), settings)
+        self.estimator_name = g("estimator")
+        self.estimator = make_estimator(self.estimator_name, settings)
         self.period = settings.dt
         self.input_delay = float(g("input_delay"))
         self.rho = float(g("air_density"))
@@ -146,7 +147,9 @@ class EstimatorNode(Node):
 
         self._worker = concurrent.futures.ThreadPoolExecutor(max_workers=1)
         self._busy = threading.Lock()
-        self.counts = {"ticks": 0, "skipped": 0, "starved": 0, "failures": 0}
+        self.counts = {"ticks": 0, "skipped": 0, "starved": 0, "failures": 0, "resets": 0, "non_finite": 0}
+        self._last_now = -math.inf
+        self._carried = {"rejected": 0, "dropped": 0}  # input counts of buffers before a reset
         self._last_missing: list[str] = []
         self._last_estimate = None
         self._last_sample_t = -math.inf
@@ -158,6 +161,12 @@ class EstimatorNode(Node):
             f"{c['pitot_topic']}, {c['altitude_topic']}")
 
     # --- inputs -------------------------------------------------------------------------
+    def _add(self, role: str, t: float, values) -> None:
+        """Buffer one input; a rejected one (NaN/Inf, duplicate or old stamp) is counted and warned about."""
+        if not self.assembler.buffers[role].add(t, values):
+            self.get_logger().warn(f"rejected {role} message stamped {t:.3f} s (non-finite, duplicate or too old; "
+                                   f"{self.assembler.buffers[role].stats.rejected} so far)", throttle_duration_sec=5.0)
+
     def _now(self) -> float:
         return self.get_clock().now().nanoseconds * 1e-9
 
@@ -165,7 +174,7 @@ class EstimatorNode(Node):
         t = _stamp(msg)
         f = flu_to_frd([msg.linear_acceleration.x, msg.linear_acceleration.y, msg.linear_acceleration.z])
         w = flu_to_frd([msg.angular_velocity.x, msg.angular_velocity.y, msg.angular_velocity.z])
-        self.assembler.buffers["imu"].add(t, (f[2], w[1]))
+        self._add("imu", t, (f[2], w[1]))
         if self.cfg["attitude_type"] == "imu" and self.cfg["attitude_topic"] == self.cfg["imu_topic"]:
             self._on_imu_attitude(msg)
 
@@ -179,15 +188,15 @@ class EstimatorNode(Node):
 
     def _add_attitude(self, t: float, q) -> None:
         if not (np.all(np.isfinite(q)) and abs(np.linalg.norm(q) - 1.0) < 0.1):
-            self.assembler.buffers["attitude"].add(t, (math.nan,) * 3)  # counted as rejected
+            self._add("attitude", t, (math.nan,) * 3)  # counted as rejected
             return
-        self.assembler.buffers["attitude"].add(t, quaternion_enu_flu_to_euler_ned_frd(*q))
+        self._add("attitude", t, quaternion_enu_flu_to_euler_ned_frd(*q))
         self._flush_body_velocities()
 
     def _on_velocity(self, msg: TwistStamped) -> None:
         v = (msg.twist.linear.x, msg.twist.linear.y, msg.twist.linear.z)
         if self.cfg["gnss_velocity_frame"] == "enu":
-            self.assembler.buffers["gnss_velocity"].add(_stamp(msg), enu_to_ned(v))
+            self._add("gnss_velocity", _stamp(msg), enu_to_ned(v))
         else:
             self._body_velocities.append((_stamp(msg), flu_to_frd(v)))
             self._flush_body_velocities()
@@ -202,22 +211,38 @@ class EstimatorNode(Node):
                 keep.append((t, v_frd))
                 continue
             if e is not None:
-                self.assembler.buffers["gnss_velocity"].add(t, rotation_nb(*e).T @ v_frd)
+                self._add("gnss_velocity", t, rotation_nb(*e).T @ v_frd)
         self._body_velocities = keep[-50:]
 
     def _on_pitot(self, msg: FluidPressure) -> None:
-        self.assembler.buffers["pitot"].add(_stamp(msg), (airspeed_from_differential_pressure(msg.fluid_pressure,
+        self._add("pitot", _stamp(msg), (airspeed_from_differential_pressure(msg.fluid_pressure,
                                                                                               self.rho),))
 
     def _on_altitude(self, msg: PointStamped) -> None:
-        self.assembler.buffers["altitude"].add(_stamp(msg), (msg.point.z,))
+        self._add("altitude", _stamp(msg), (msg.point.z,))
 
     def _on_altitude_float(self, msg: Float64) -> None:
-        self.assembler.buffers["altitude"].add(self._now(), (msg.data,))  # no header: stamp on arrival
+        self._add("altitude", self._now(), (msg.data,))  # no header: stamp on arrival
 
     # --- ticks --------------------------------------------------------------------------
+    def _reset(self, why: str) -> None:
+        """Start afresh: empty input buffers and the estimator back at its prior."""
+        for b in self.assembler.buffers.values():  # the status counts since start-up
+            self._carried["rejected"] += b.stats.rejected
+            self._carried["dropped"] += b.stats.dropped
+        self.assembler = SampleAssembler(max_age=self.assembler.buffers["imu"].max_age)
+        self.estimator = make_estimator(self.estimator_name, self.settings)
+        self._last_sample_t = -math.inf
+        self._last_estimate = None
+        self.counts["resets"] += 1
+        self.get_logger().warn(f"estimator reset: {why}")
+
     def _tick(self) -> None:
         now = self._now()
+        if now < self._last_now - 1.0 and self._busy.acquire(blocking=False):
+            self._busy.release()
+            self._reset(f"the clock jumped back from {self._last_now:.1f} s to {now:.1f} s")
+        self._last_now = now
         t = round((now - self.input_delay) / self.period) * self.period
         if t <= self._last_sample_t + 1e-9:
             return
@@ -236,6 +261,9 @@ class EstimatorNode(Node):
             self._last_missing = missing
             if sample is None:
                 self.counts["starved"] += 1
+                if self._last_estimate is not None:
+                    self.get_logger().warn(f"no sample at t = {ts:.1f} s: stale or missing input "
+                                           f"{', '.join(missing)}", throttle_duration_sec=5.0)
             else:
                 samples.append(sample)
         if not samples:
@@ -251,6 +279,11 @@ class EstimatorNode(Node):
                 self.counts["ticks"] += 1
                 if not est.solver.success:
                     self.counts["failures"] += 1
+                values = np.concatenate([[est.airspeed, est.alpha_aero, est.alpha_wind, est.beta], est.x, est.p])
+                if not np.all(np.isfinite(values)):  # never publish NaN: start again instead
+                    self.counts["non_finite"] += 1
+                    self._reset(f"non-finite estimate at t = {sample.t:.1f} s")
+                    return
                 self._last_estimate = est
                 self._publish(est, sample)
         except Exception as exc:  # never let a bad tick kill the worker silently
@@ -322,9 +355,10 @@ class EstimatorNode(Node):
         bufs = self.assembler.buffers.values()
         st.ticks = self.counts["ticks"]
         st.skipped_ticks = self.counts["skipped"] + self.counts["starved"]
-        st.rejected_inputs = sum(b.stats.rejected for b in bufs)
-        st.dropped_inputs = sum(b.stats.dropped for b in bufs)
+        st.rejected_inputs = self._carried["rejected"] + sum(b.stats.rejected for b in bufs)
+        st.dropped_inputs = self._carried["dropped"] + sum(b.stats.dropped for b in bufs)
         st.solver_failures = self.counts["failures"]
+        st.resets = self.counts["resets"]
         return st
 
     def _publish_diagnostics(self) -> None:

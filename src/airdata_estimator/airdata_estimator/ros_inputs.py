@@ -82,7 +82,7 @@ class InputBuffer:
         self.stats = InputStats()
 
     def add(self, stamp: float, values) -> bool:
-        """Buffer a message; False (and counted) if rejected."""
+        """Buffer a message; False (and counted) if rejected (NaN/Inf, duplicate, too old)."""
         v = np.asarray(values, dtype=float).ravel()
         self.stats.received += 1
         if v.size != self.size or not np.all(np.isfinite(v)) or not math.isfinite(stamp):
