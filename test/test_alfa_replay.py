@@ -131,7 +131,8 @@ def _replay(launch, ros) -> dict:
     diff = w[late] - ref_w[late]
     rms = float(np.sqrt(np.mean(np.sum(diff ** 2, axis=1))))
     mean_est, mean_ref = w[late].mean(axis=0), ref_w[late].mean(axis=0)
-    angle = math.degrees(math.atan2(np.cross(mean_ref, mean_est), float(mean_ref @ mean_est)))
+    cross = mean_ref[0] * mean_est[1] - mean_ref[1] * mean_est[0]
+    angle = math.degrees(math.atan2(cross, float(mean_ref @ mean_est)))
     print(f"ALFA: horizontal wind RMS difference to ArduPilot {rms:.2f} m/s after 60 s; mean estimate "
           f"{np.linalg.norm(mean_est):.2f} m/s, ArduPilot {np.linalg.norm(mean_ref):.2f} m/s, "
           f"direction difference {angle:.1f} deg")
