@@ -48,7 +48,9 @@ def test_demo_runs_live_and_prints_the_table(tmp_path):
                              "--out", str(tmp_path / "demo")], capture_output=True, text=True, timeout=300)
     assert result.returncode == 0, result.stdout + result.stderr
     out = result.stdout
-    assert "t   20.0 s | airspeed" in out and "RMSE after the first 60 s" in out
+    import re
+    assert re.search(r"^t +\d+\.\d s \| airspeed +\d+\.\d\d \(true +\d+\.\d\d\) m/s", out, re.M), out
+    assert "RMSE after the first 60 s" in out
     assert "alpha_aero_deg" in out and "baseline" in out
     assert "sim_node 0, estimator_node 0" in out
     metrics = json.loads((tmp_path / "demo" / "metrics.json").read_text())
