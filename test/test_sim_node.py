@@ -60,8 +60,8 @@ def test_sim_node_topics_rate_clock_and_shutdown(launch, ros):
 
     # REP-103 content: level-ish flight, FLU specific force points up (+z), ENU velocity
     # northward at the start (course 0, wind from the east: east component negative)
-    imu = received["imu"][10]
-    assert 7.0 < imu.linear_acceleration.z < 13.0
+    fz_up = np.median([m.linear_acceleration.z for m in received["imu"]])
+    assert 8.0 < fz_up < 12.0  # about 1 g upward on average (the launch pull-up reaches 1.35 g)
     vel = received["gnss/velocity"][10].twist.linear
     assert vel.y > 10.0 and vel.x < 0.0
     alt = received["altitude"][-1].point.z
