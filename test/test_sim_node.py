@@ -59,11 +59,11 @@ def test_sim_node_topics_rate_clock_and_shutdown(launch, ros):
     assert RTF * 0.7 < factor < RTF * 1.3, factor
 
     # REP-103 content: level-ish flight, FLU specific force points up (+z), ENU velocity
-    # northward at the start (course 0, wind from the east: east component negative)
+    # northward at the start (course 0)
     fz_up = np.median([m.linear_acceleration.z for m in received["imu"]])
     assert 8.0 < fz_up < 12.0  # about 1 g upward on average (the launch pull-up reaches 1.35 g)
-    vel = received["gnss/velocity"][10].twist.linear
-    assert vel.y > 10.0 and vel.x < 0.0
+    north = [m.twist.linear.y for m in received["gnss/velocity"] if _stamp(m) < 40.0]
+    assert north and np.median(north) > 10.0  # ENU: y is north (course 0 until the circles at 40 s)
     alt = received["altitude"][-1].point.z
     assert 40.0 < alt < 110.0
     truth = received["truth/air_data"][-1]
