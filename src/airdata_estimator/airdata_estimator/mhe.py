@@ -57,7 +57,6 @@ class MHE:
         self.p_hat = np.array(settings.p0, float)
         self.P_hat = np.diag(settings.P0).astype(float)
         self._prev_w: np.ndarray | None = None  # previous solution
-        self._prev_lam_g: np.ndarray | None = None
         self._prev_first: tuple | None = None  # (x, p, u_tilde, ...) of the previous window start
         self.failures = 0
 
@@ -130,7 +129,6 @@ class MHE:
         ubw[self.idx["p"]] = s.p_max
         self.lbw, self.ubw = lbw, ubw
         self.nw = nw
-        self.cost_fn = ca.Function("cost", [w, par], [J])
 
     def _build_ukf_functions(self):
         """Eq. 35-37 for one sigma point, mapped over all 2 n_a + 1 of them."""

@@ -259,10 +259,6 @@ def load_airframe(name_or_path: str = "x8") -> Airframe:
     return _build(Airframe, data, str(path), "")
 
 
-def airframe_from_dict(data: dict, where: str = "<dict>") -> Airframe:
-    return _build(Airframe, data, where, "")
-
-
 def write_airframe(airframe: Airframe, path: pathlib.Path, header: str = "") -> None:
     """Write an airframe file that :func:`load_airframe` reads back unchanged."""
     text = yaml.safe_dump(airframe.to_dict(), sort_keys=False)
