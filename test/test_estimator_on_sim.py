@@ -10,8 +10,6 @@
 from __future__ import annotations
 
 
-import math
-
 import numpy as np
 import pytest
 
@@ -46,9 +44,7 @@ def test_mhe_recovers_parameters_on_noise_free_data(noise_free_run):
     kcl0_ref, kcla_ref = lift_fit(samples, 100.0)
     late = est["t"] >= 200.0
     assert np.mean(est["kclalpha"][late]) == pytest.approx(kcla_ref, rel=0.10)
-    # K*C_L0 to within the alpha-equivalent of the paper's alpha target (0.25 deg):
-    # an offset dK*C_L0 shifts alpha_aero by dK*C_L0 / K*C_Lalpha
-    assert np.mean(est["kcl0"][late]) == pytest.approx(kcl0_ref, abs=kcla_ref * math.radians(0.25))
+    assert np.mean(est["kcl0"][late]) == pytest.approx(kcl0_ref, abs=0.0015)
     assert np.mean(est["gamma"][late]) == pytest.approx(1.0, abs=0.005)
     np.testing.assert_allclose([np.mean(est["wind_n"][late]), np.mean(est["wind_e"][late])], [0.0, -6.0], atol=0.3)
     ev = evaluate(est, truth_columns(samples), skip_s=100.0)
