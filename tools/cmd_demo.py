@@ -56,7 +56,7 @@ def main(args: argparse.Namespace) -> int:
     from sensor_msgs.msg import FluidPressure, Imu
 
     from airdata_estimator.evaluation import evaluate, format_table
-    from airdata_estimator.ros_inputs import quaternion_enu_flu_to_euler_ned_frd
+    from airdata_estimator.ros_inputs import airspeed_from_differential_pressure, quaternion_enu_flu_to_euler_ned_frd
     from airdata_msgs.msg import AeroCoefficients, AirData
 
     logdir = pathlib.Path(os.environ.get("AIRDATA_ROOT", ".")) / "log" / "demo"
@@ -145,7 +145,7 @@ def main(args: argparse.Namespace) -> int:
         for k, val in (("t", t), ("true_wind_n", tr.wind.y), ("true_wind_e", tr.wind.x), ("true_wind_d", -tr.wind.z),
                        ("true_airspeed", tr.airspeed), ("true_alpha", tr.alpha_aero), ("true_beta", tr.beta),
                        ("roll", roll), ("pitch", pitch), ("yaw", yaw), ("vn", v.y), ("ve", v.x), ("vd", -v.z),
-                       ("pitot", math.copysign(math.sqrt(2.0 * abs(data["pitot"][t]) / 1.225), data["pitot"][t]))):
+                       ("pitot", airspeed_from_differential_pressure(data["pitot"][t], 1.225))):
             tru[k].append(val)
     ev = evaluate({k: np.asarray(v, float) for k, v in est_cols.items()},
                   {k: np.asarray(v, float) for k, v in tru.items()}, args.skip)

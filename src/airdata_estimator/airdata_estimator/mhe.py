@@ -168,16 +168,13 @@ class MHE:
         aug_cov[9:18, 9:18] = np.diag(s.Q)
         aug_cov[18:20, 18:20] = np.diag(R)
         aug_cov[20:24, 20:24] = np.diag(s.W[3:])
-        cache = {}
+        w6 = s.w6(p_prev[0:3])
 
-        def evaluate(points):
-            if "out" not in cache:
-                cache["out"] = self._ukf_map(points.T, u_prev, u_now, s.w6(p_prev[0:3]))
-            return cache["out"]
+        def transform(points):  # eq. 35-37 for all sigma points at once
+            chi, gam = self._ukf_map(points.T, u_prev, u_now, w6)
+            return np.asarray(chi).T, np.asarray(gam).T
 
-        res = unscented_update(aug_mean, aug_cov, s.kappa, NX + NP,
-                               propagate=lambda pts: np.asarray(evaluate(pts)[0]).T,
-                               measure=lambda pts, chi: np.asarray(evaluate(pts)[1]).T)
+        res = unscented_update(aug_mean, aug_cov, s.kappa, transform)
         mean = res.mean if s.arrival_mean == "predicted" else res.updated_mean(z_now)
         self.x_hat, self.p_hat = mean[:3], mean[3:]
         self.P_hat = res.P_upd

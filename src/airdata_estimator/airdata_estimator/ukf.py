@@ -64,17 +64,15 @@ def sigma_points(mean: np.ndarray, cov: np.ndarray, kappa: float) -> tuple[np.nd
     return pts, w
 
 
-def unscented_update(aug_mean: np.ndarray, aug_cov: np.ndarray, kappa: float, n_state: int,
-                     propagate: Callable[[np.ndarray], np.ndarray],
-                     measure: Callable[[np.ndarray, np.ndarray], np.ndarray]) -> UTResult:
-    """One predict/update of the first ``n_state`` entries of the augmented state.
+def unscented_update(aug_mean: np.ndarray, aug_cov: np.ndarray, kappa: float,
+                     transform: Callable[[np.ndarray], tuple[np.ndarray, np.ndarray]]) -> UTResult:
+    """One predict/update of the state part of the augmented state.
 
-    ``propagate(sigma)``: (N, n_a) sigma points -> (N, n_state) propagated states.
-    ``measure(sigma, propagated)``: -> (N, m) predicted measurements (noise included).
+    ``transform(sigma)``: (N, n_a) sigma points -> ((N, n) propagated states,
+    (N, m) their predicted measurements, noise included).
     """
     pts, w = sigma_points(aug_mean, aug_cov, kappa)
-    chi = propagate(pts)
-    gam = measure(pts, chi)
+    chi, gam = transform(pts)
     mean = w @ chi
     z_pred = w @ gam
     dx = chi - chi[0]

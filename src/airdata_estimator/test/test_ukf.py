@@ -31,13 +31,11 @@ def test_equals_kalman_filter_on_a_linear_problem():
     aug_cov[n + nq:n + nq + m, n + nq:n + nq + m] = R
     aug_cov[n + nq + m:, n + nq + m:] = Wu
 
-    def propagate(pts):
-        return pts[:, :n] @ A.T + pts[:, n:n + nq] @ B.T
+    def transform(pts):
+        chi = pts[:, :n] @ A.T + pts[:, n:n + nq] @ B.T
+        return chi, chi @ H.T + pts[:, n + nq:n + nq + m] + pts[:, n + nq + m:] @ Hu.T
 
-    def measure(pts, chi):
-        return chi @ H.T + pts[:, n + nq:n + nq + m] + pts[:, n + nq + m:] @ Hu.T
-
-    res = unscented_update(aug_mean, aug_cov, kappa=-21.0, n_state=n, propagate=propagate, measure=measure)
+    res = unscented_update(aug_mean, aug_cov, kappa=-21.0, transform=transform)
     # Kalman filter
     x_pred = A @ x
     P_pred = A @ P @ A.T + B @ Q @ B.T
@@ -67,10 +65,11 @@ def test_negative_central_weight_keeps_covariance_psd():
         return np.column_stack([np.sum(pts ** 2, axis=1), np.exp(pts[:, 2]), pts[:, 3] ** 3,
                                 pts[:, 4] * pts[:, 5]])
 
-    def measure(pts, chi):
-        return np.column_stack([chi[:, 0] + chi[:, 1] ** 2 + pts[:, 10], np.tanh(chi[:, 2]) + pts[:, 11]])
+    def transform(pts):
+        chi = propagate(pts)
+        return chi, np.column_stack([chi[:, 0] + chi[:, 1] ** 2 + pts[:, 10], np.tanh(chi[:, 2]) + pts[:, 11]])
 
-    res = unscented_update(mean, cov, -21.0, 4, propagate, measure)
+    res = unscented_update(mean, cov, -21.0, transform)
     assert np.linalg.eigvalsh(res.P_pred).min() >= -1e-12
     assert np.linalg.eigvalsh(res.P_upd).min() >= -1e-12
     # the textbook form about the weighted mean would not be PSD here
