@@ -1,6 +1,8 @@
 """The ./airdata entry script: bad input is one clear line and exit code 2."""
 from __future__ import annotations
 
+import json
+import math
 import pathlib
 import subprocess
 
@@ -146,3 +148,28 @@ def test_estimate_skips_and_counts_bad_rows_and_evaluate_writes_json_and_plots(t
     assert set(data["baselines"]) == set(data["rmse"])
     assert "baseline" in result.stdout and "paper MHE" in result.stdout
     assert len(list(plots.glob("fig*.png"))) == 6
+
+
+def test_bench_quick_writes_the_rows(tmp_path):
+    """What CI runs to keep the benchmark working: no timing is asserted."""
+    out = tmp_path / "bench.json"
+    result = subprocess.run([str(ROOT / "airdata"), "bench", "--quick", "--json", str(out)],
+                            capture_output=True, text=True, timeout=600)
+    assert result.returncode == 0, result.stderr
+    rows = json.loads(out.read_text())
+    assert [(r["mode"], r["window"]) for r in rows] == [("ipopt", 20), ("fast", 20), ("rti", 20), ("ekf", None)]
+    keys = ("median_ms", "p90_ms", "p99_ms", "max_ms", "rmse_alpha_aero_deg", "rmse_beta_deg", "rmse_airspeed_mps")
+    for r in rows:
+        assert all(math.isfinite(r[k]) and r[k] >= 0.0 for k in keys), r
+        assert r["median_ms"] <= r["p90_ms"] <= r["p99_ms"] <= r["max_ms"], r
+    assert "52.0 ms per MHE iteration" in result.stdout and "| fast | 20 |" in result.stdout
+    assert rows[1]["rmse_alpha_aero_deg"] == pytest.approx(rows[0]["rmse_alpha_aero_deg"], rel=1e-3)
+
+
+@pytest.mark.parametrize("args, message", [
+    (("bench", "--modes", "ipopt,warp"), "--modes: unknown mode 'warp'"),
+    (("bench", "--windows", "20,x"), "--windows: not a list of integers"),
+])
+def test_bench_bad_input(args, message):
+    result = airdata(*args)
+    assert result.returncode == 2 and message in result.stderr and "Traceback" not in result.stderr, result.stderr

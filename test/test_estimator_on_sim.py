@@ -85,3 +85,31 @@ def test_paper_scenario_regression(paper_start):
     # and beats doing nothing on alpha and on the wind
     for key in ("alpha_aero_deg", "alpha_wind_deg", "wind_e_mps", "wind_n_mps", "wind_d_mps"):
         assert mhe.rmse[key] < mhe.baselines[key], key
+
+
+@pytest.fixture(scope="module")
+def solver_runs():
+    samples = Simulator(load_airframe("x8"), get_scenario("paper"), SimConfig(seed=0)).run(60.0)
+    return {solver: run_estimator(make_estimator("mhe", load_settings("default", solver=solver)), samples)
+            for solver in ("ipopt", "fast", "rti")}
+
+
+def test_fast_solver_gives_the_ipopt_solution(solver_runs):
+    """The eliminated formulation is the same NLP: the same estimates to the solver tolerance."""
+    ref, fast = solver_runs["ipopt"], solver_runs["fast"]
+    valid = ref["t"] >= 2.0  # after the first window
+    for key in ("airspeed", "alpha_aero", "alpha_wind", "beta", "wind_n", "wind_e", "wind_d", "kcl0", "kclalpha",
+                "gamma"):
+        np.testing.assert_allclose(fast[key][valid], ref[key][valid], atol=1e-5, err_msg=key)
+
+
+def test_rti_stays_close_to_the_converged_solution(solver_runs):
+    """One SQP step per tick tracks the converged solution: finite, and within a tolerance
+    that catches a broken step (an RTI that does not move stays at the prior: alpha errors
+    of degrees), not the measured RTI lag (README: bench)."""
+    ref, rti = solver_runs["ipopt"], solver_runs["rti"]
+    valid = ref["t"] >= 2.0
+    for key in ref:
+        assert np.all(np.isfinite(rti[key][valid])), key
+    assert np.max(np.abs(np.degrees(rti["alpha_aero"][valid] - ref["alpha_aero"][valid]))) < 1.0
+    assert np.max(np.abs(rti["airspeed"][valid] - ref["airspeed"][valid])) < 0.1

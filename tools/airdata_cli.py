@@ -31,6 +31,7 @@ COMMANDS: dict[str, tuple[str, str]] = {
     "trim": ("uav_sim.cli_trim", "the wings-level or climbing trim of an airframe"),
     "estimate": ("airdata_estimator.cli_estimate", "run the MHE or the EKF over a flight log (CSV)"),
     "evaluate": ("airdata_estimator.cli_evaluate", "RMSE of an estimate against a simulated flight's truth"),
+    "bench": ("cmd_bench", "time and accuracy of every estimator mode (ipopt, fast, rti, ekf) on one flight"),
     "reproduce": ("cmd_reproduce", "the paper's results table over 5 seeds and 3 other winds (minutes)"),
 }
 

@@ -22,6 +22,9 @@ class SettingsError(ValueError):
     user_error = True
 
 
+SOLVER_NAMES = ("ipopt", "fast", "rti")
+
+
 @dataclasses.dataclass(frozen=True)
 class Settings:
     rate: float  # Hz, estimator rate (samples per second)
@@ -53,8 +56,14 @@ class Settings:
     turbulence_w6: str = "auto"
     turbulence_w6_min: float = 1.0  # m/s
     arrival_mean: str = "predicted"  # "predicted" (eq. 39-40) or "updated" (standard UKF)
-    max_iter: int = 100  # IPOPT iterations per tick
-    tol: float = 1e-8  # IPOPT tolerance
+    # How the NLP of each tick is solved (mhe.py, SOLVERS): "ipopt" = the paper's
+    # formulation (collocation states as variables, exact Hessian) solved by IPOPT to
+    # convergence; "fast" = the same NLP with the collocation states eliminated exactly and
+    # a Gauss-Newton Hessian, IPOPT to convergence (the same solution); "rti" = one
+    # Gauss-Newton SQP step per tick (real-time iteration) with the HPIPM QP solver.
+    solver: str = "ipopt"
+    max_iter: int = 100  # NLP iterations per tick (ipopt, fast)
+    tol: float = 1e-8  # NLP tolerance (ipopt, fast)
 
     def __post_init__(self) -> None:
         lengths = {"x0": 3, "p0": 6, "P0": 9, "Q": 9, "R_normal": 2, "R_maneuver": 2, "W": 7,
@@ -73,6 +82,8 @@ class Settings:
                     raise ValueError
             except ValueError:
                 raise SettingsError("'turbulence_w6' must be auto or a non-negative number of m/s") from None
+        if self.solver not in SOLVER_NAMES:
+            raise SettingsError(f"'solver' must be one of {', '.join(SOLVER_NAMES)}, not {self.solver!r}")
         if self.arrival_mean not in ("predicted", "updated"):
             raise SettingsError("'arrival_mean' must be predicted or updated")
         if any(lo > hi for lo, hi in zip(self.p_min, self.p_max)):

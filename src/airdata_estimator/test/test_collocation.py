@@ -4,7 +4,7 @@ import math
 import numpy as np
 import pytest
 
-from airdata_estimator.collocation import legendre_collocation
+from airdata_estimator.collocation import legendre_collocation, linear_transition
 
 
 @pytest.mark.parametrize("d", [3, 5])
@@ -28,3 +28,17 @@ def test_lagrange_bases_are_a_partition_of_unity():
     col = legendre_collocation(5)
     assert col.D.sum() == pytest.approx(1.0)
     np.testing.assert_allclose(col.C.sum(axis=0), 0.0, atol=1e-9)  # derivative of a constant
+
+
+@pytest.mark.parametrize("d", [1, 2, 3, 5, 6])
+def test_linear_transition_equals_the_explicit_collocation_solve(d):
+    """The eliminated step (Pade form) is the same number as solving eq. 26-27 for theta."""
+    col = legendre_collocation(d)
+    step = linear_transition(d)
+    for lam, x0, n in [(-0.004, 0.7, 0.05), (-0.09, -1.2, 0.3), (-0.5, 2.0, -0.4), (-3.0, 0.1, 1.0)]:
+        A = col.C[1:, 1:].T - lam * np.eye(d)  # sum_r C[r, i] theta_r = lam theta_i + n
+        theta = np.concatenate([[x0], np.linalg.solve(A, n - col.C[0, 1:] * x0)])
+        phi, psi = (float(v) for v in step(lam))
+        assert phi * x0 + psi * n == pytest.approx(col.D @ theta, rel=1e-12, abs=1e-14)
+    phi, psi = (float(v) for v in step(-1e-9))  # no cancellation near lam = 0: psi -> 1
+    assert phi == pytest.approx(1.0 - 1e-9, abs=1e-15) and psi == pytest.approx(1.0, abs=1e-9)

@@ -1,0 +1,288 @@
+"""The nonlinear program of one MHE window (seed eq. 25-29) and how it is solved.
+
+Both formulations take the same parameter vector (``parameters``) and have the same
+minimiser; they differ in the variables and in the solver:
+
+- :class:`CollocationNLP` (solver ``ipopt``): the paper's formulation. Variables p (6); per
+  sample j = 0..L: x_j (3), eta_u,j (4); per interval: the d collocation states (3d) and
+  the process noise eta_vt,j (3); the collocation conditions (eq. 26-27) as equality
+  constraints; IPOPT with the exact Hessian of the Lagrangian.
+- :class:`EliminatedNLP` (solvers ``fast`` and ``rti``): the turbulence ODE is linear in the
+  state with coefficients constant over an interval, so the collocation states are
+  eliminated exactly (collocation.linear_transition): x_{j+1} = phi x_j + psi w_j per axis.
+  The variables are ordered by stage for structure-exploiting solvers (stage j: state
+  (x_j, p_j), controls (eta_u,j, eta_vt,j); p is copied from stage to stage by p_{j+1} = p_j,
+  and the newest sample's eta_u is carried into the last stage's state, because the HPIPM
+  interface allows no controls there). The Hessian is the Gauss-Newton one (the cost is a
+  sum of squares: 2 J^T W J, plus the exact quadratic arrival term), which changes the
+  path to the minimiser, never the minimiser. ``fast``: IPOPT to convergence. ``rti``: one
+  SQP step per tick (real-time iteration, Diehl et al. 2005) from the shifted previous
+  solution, the QP solved by HPIPM (Riccati-based interior point, Frison & Diehl 2020).
+
+The input noise is also a variable at the newest sample (where eq. 25 sums it over the
+intervals only), so that every measurement is predicted from a corrected input.
+"""
+from __future__ import annotations
+
+import casadi as ca
+import numpy as np
+
+from . import model
+from .collocation import legendre_collocation, linear_transition
+from .settings import Settings
+
+NX, NP, NU, NE, NZ = model.NX, model.NP, model.NU, model.NETA_U, model.NZ
+
+
+def _parameters(L: int):
+    """The symbols of one window's data and weights (the NLP parameter vector, in order)."""
+    sym = {
+        "U": ca.SX.sym("U", NU, L + 1),  # inputs u-tilde_j, columns j = 0..L
+        "Z": ca.SX.sym("Z", NZ, L + 1),  # measurements z_j
+        "x_hat": ca.SX.sym("x_hat", NX),  # arrival mean
+        "p_hat": ca.SX.sym("p_hat", NP),
+        "P_inv": ca.SX.sym("P_inv", NX + NP, NX + NP),  # inverse arrival covariance
+        "R_inv": ca.SX.sym("R_inv", NZ),  # inverse measurement variances (eq. 57/58)
+        "c": ca.SX.sym("c"),  # arrival weight
+        "w6": ca.SX.sym("w6"),  # wind speed 6 m above ground (turbulence intensity), m/s
+    }
+    vec = ca.vertcat(*(ca.vec(v) for v in sym.values()))
+    return sym, vec
+
+
+def parameters(U, Z, x_hat, p_hat, P_inv, R_inv, c, w6) -> np.ndarray:
+    """The numeric NLP parameter vector, in the order of ``_parameters``."""
+    return np.concatenate([np.asarray(U).ravel(order="F"), np.asarray(Z).ravel(order="F"), x_hat, p_hat,
+                           np.asarray(P_inv).ravel(order="F"), R_inv, [c, w6]])
+
+
+class _Layout:
+    """Named slices of the decision vector."""
+
+    def __init__(self):
+        self.idx: dict[str, slice] = {}
+        self.n = 0
+        self.symbols = []
+
+    def take(self, name: str, size: int):
+        self.idx[name] = slice(self.n, self.n + size)
+        self.n += size
+        v = ca.SX.sym(name, size)
+        self.symbols.append(v)
+        return v
+
+    def vector(self):
+        return ca.vertcat(*self.symbols)
+
+
+class _WindowNLP:
+    """Common part: bounds, the shifted warm start, reading a solution."""
+
+    name = ""
+
+    def __init__(self, settings: Settings):
+        self.s = settings
+        self.L = settings.window
+        self.dt = settings.dt
+        self.colloc = legendre_collocation(settings.collocation_degree)
+        self._build()
+
+    # per-formulation: _build sets self.layout, self.solver, self.lbw, self.ubw;
+    # _p_slots lists the slices holding p; _shifted lists (dst, src) pairs for the shift.
+
+    def _bounds(self):
+        lbw = -np.inf * np.ones(self.layout.n)
+        ubw = np.inf * np.ones(self.layout.n)
+        for sl in self._p_slots():
+            lbw[sl], ubw[sl] = self.s.p_min, self.s.p_max
+        self.lbw, self.ubw = lbw, ubw
+
+    def initial_guess(self, x_hat: np.ndarray, p_hat: np.ndarray) -> np.ndarray:
+        """The cold start: the arrival mean everywhere, zero noise."""
+        idx, w0 = self.layout.idx, np.zeros(self.layout.n)
+        for sl in self._p_slots():
+            w0[sl] = p_hat
+        for j in range(self.L + 1):
+            w0[idx[f"x{j}"]] = x_hat
+        for name, sl in idx.items():
+            if name.startswith("th"):
+                w0[sl] = np.tile(x_hat, self.colloc.degree)
+        return np.clip(w0, self.lbw, self.ubw)
+
+    def shift(self, prev: np.ndarray) -> np.ndarray:
+        """The warm start: the previous solution shifted by one sample, the last repeated."""
+        idx, w0 = self.layout.idx, np.zeros(self.layout.n)
+        L = self.L
+        for name, sl in idx.items():
+            kind, j = name.rstrip("0123456789"), name[len(name.rstrip("0123456789")):]
+            if not j:
+                w0[sl] = prev[sl]
+                continue
+            last = L if kind in ("x", "eu", "p") else L - 1
+            w0[sl] = prev[idx[f"{kind}{min(int(j) + 1, last)}"]]
+        self._after_shift(w0)
+        return np.clip(w0, self.lbw, self.ubw)
+
+    def _after_shift(self, w0: np.ndarray) -> None:
+        pass
+
+    def first(self, w: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """(x_0, p) of a solution: the window start, for the next arrival cost."""
+        return w[self.layout.idx["x0"]], w[self._p_slots()[0]]
+
+    def last(self, w: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(x_L, eta_u,L, p) of a solution: the estimate at the newest sample."""
+        idx = self.layout.idx
+        return w[idx[f"x{self.L}"]], w[idx[f"eu{self.L}"]], w[self._p_slots()[-1]]
+
+    def solve(self, w0: np.ndarray, par: np.ndarray):
+        """-> (w, ok, status, iterations, cost)."""
+        sol = self.solver(x0=w0, p=par, lbx=self.lbw, ubx=self.ubw, lbg=0.0, ubg=0.0)
+        stats = self.solver.stats()
+        w = np.asarray(sol["x"]).ravel()
+        status = str(stats["return_status"])
+        ok = self._success(stats) and bool(np.all(np.isfinite(w)))
+        return w, ok, status, int(stats["iter_count"]), float(sol["f"])
+
+    def _success(self, stats) -> bool:
+        return bool(stats["success"])
+
+
+def _ipopt_options(s: Settings) -> dict:
+    return {"ipopt.print_level": 0, "print_time": False, "ipopt.sb": "yes",
+            "ipopt.max_iter": s.max_iter, "ipopt.tol": s.tol}
+
+
+class CollocationNLP(_WindowNLP):
+    """The paper's formulation, solved by IPOPT (solver ``ipopt``)."""
+
+    name = "ipopt"
+
+    def _p_slots(self):
+        return [self.layout.idx["p"]]
+
+    def _build(self):
+        s, L, dt = self.s, self.L, self.dt
+        d, C, D = self.colloc.degree, self.colloc.C, self.colloc.D
+        lay = self.layout = _Layout()
+        P, par = _parameters(L)
+        p = lay.take("p", NP)
+        X, EU = [], []
+        for j in range(L + 1):
+            X.append(lay.take(f"x{j}", NX))
+            EU.append(lay.take(f"eu{j}", NE))
+        TH, EV = [], []
+        for j in range(L):
+            TH.append(lay.take(f"th{j}", NX * d))
+            EV.append(lay.take(f"ev{j}", NX))
+        W = np.array(s.W)
+        Wq_inv, Wu_inv = 1.0 / W[:3], 1.0 / W[3:]
+        U, Z = P["U"], P["Z"]
+        e0 = ca.vertcat(X[0] - P["x_hat"], p - P["p_hat"])
+        J = P["c"] * ca.mtimes([e0.T, P["P_inv"], e0])
+        g = []
+        for j in range(L + 1):
+            u = model.corrected_input(U[:, j], EU[j])
+            r = Z[:, j] - model.measurement(X[j], u, p)
+            J += ca.sum1(P["R_inv"] * r ** 2) + ca.sum1(Wu_inv * EU[j] ** 2)
+        for j in range(L):
+            u = model.corrected_input(U[:, j], EU[j])
+            th = ca.reshape(TH[j], NX, d)
+            J += ca.sum1(Wq_inv * EV[j] ** 2)
+            noise = model.turbulence_noise(u, p, EV[j], dt, P["w6"])  # integrates to w over one interval
+            thetas = [X[j]] + [th[:, i] for i in range(d)]
+            for i in range(1, d + 1):  # eq. 26 on tau in [0, 1]
+                slope = sum(C[r, i] * thetas[r] for r in range(d + 1))
+                g.append(slope - (dt * model.turbulence_rate(thetas[i], u, p) + noise))
+            g.append(X[j + 1] - sum(D[r] * thetas[r] for r in range(d + 1)))  # eq. 27
+        nlp = {"x": lay.vector(), "p": par, "f": J, "g": ca.vertcat(*g)}
+        self.solver = ca.nlpsol("mhe_ipopt", "ipopt", nlp, _ipopt_options(s))
+        self._bounds()
+
+
+class EliminatedNLP(_WindowNLP):
+    """Collocation states eliminated, stage-ordered, Gauss-Newton Hessian (``fast``, ``rti``)."""
+
+    def __init__(self, settings: Settings, method: str):
+        self.method = method
+        self.name = method
+        super().__init__(settings)
+
+    def _p_slots(self):
+        return [self.layout.idx[f"p{j}"] for j in range(self.L + 1)]
+
+    def _after_shift(self, w0):
+        idx = self.layout.idx
+        w0[idx["eun"]] = w0[idx[f"eu{self.L}"]]
+
+    def _build(self):
+        s, L, dt = self.s, self.L, self.dt
+        step = linear_transition(self.colloc.degree)
+        lay = self.layout = _Layout()
+        P, par = _parameters(L)
+        X, PS, EU, EV = [], [], [], []
+        nx, nu = [], []
+        for j in range(L):
+            X.append(lay.take(f"x{j}", NX))
+            PS.append(lay.take(f"p{j}", NP))
+            EU.append(lay.take(f"eu{j}", NE))
+            EV.append(lay.take(f"ev{j}", NX))
+            nx.append(NX + NP)
+            nu.append(NE + NX)
+        eun = lay.take("eun", NE)  # the newest eta_u, a control of stage L-1 ...
+        nu[-1] += NE
+        X.append(lay.take(f"x{L}", NX))
+        PS.append(lay.take(f"p{L}", NP))
+        EU.append(lay.take(f"eu{L}", NE))  # ... carried into the last stage's state
+        nx.append(NX + NP + NE)
+        nu.append(0)
+        W = np.array(s.W)
+        U, Z = P["U"], P["Z"]
+        res, weights, g = [], [], []
+        for j in range(L + 1):
+            u = model.corrected_input(U[:, j], EU[j])
+            res += [Z[:, j] - model.measurement(X[j], u, PS[j]), EU[j]]
+            weights += [P["R_inv"], ca.DM(1.0 / W[3:])]
+            if j == L:
+                break
+            res.append(EV[j])
+            weights.append(ca.DM(1.0 / W[:3]))
+            lam = -dt * model.vbar_a(u, PS[j]) / model.length_scales(u[7])  # eq. 19 over one interval
+            phi, psi = step(lam)
+            g += [X[j + 1] - (phi * X[j] + psi * model.turbulence_noise(u, PS[j], EV[j], dt, P["w6"])),
+                  PS[j + 1] - PS[j]]
+            if j == L - 1:
+                g.append(EU[L] - eun)
+        r, wr = ca.vertcat(*res), ca.vertcat(*weights)
+        e0 = ca.vertcat(X[0] - P["x_hat"], PS[0] - P["p_hat"])
+        arrival = P["c"] * ca.mtimes([e0.T, P["P_inv"], e0])
+        w = lay.vector()
+        nlp = {"x": w, "p": par, "f": arrival + ca.sum1(wr * r ** 2), "g": ca.vertcat(*g)}
+        Jr = ca.jacobian(r, w)
+        H = 2.0 * ca.mtimes(Jr.T, ca.mtimes(ca.diag(wr), Jr)) + ca.hessian(arrival, w)[0]
+        lam_f, lam_g = ca.SX.sym("lam_f"), ca.SX.sym("lam_g", nlp["g"].shape[0])
+        if self.method == "fast":
+            hess = ca.Function("nlp_hess_l", [w, par, lam_f, lam_g], [ca.triu(lam_f * H)],
+                               ["x", "p", "lam_f", "lam_g"], ["triu_hess_gamma_x_x"])
+            self.solver = ca.nlpsol("mhe_fast", "ipopt", nlp, {**_ipopt_options(s), "hess_lag": hess})
+        else:
+            hess = ca.Function("nlp_hess_l", [w, par, lam_f, lam_g], [lam_f * H],
+                               ["x", "p", "lam_f", "lam_g"], ["hess_gamma_x_x"])
+            qp = {"N": L, "nx": nx, "nu": nu, "ng": [0] * (L + 1), "inf": 1e4, "error_on_fail": False,
+                  "hpipm": {"iter_max": 50, "warm_start": 0, "mode": "speed"}}
+            self.solver = ca.nlpsol("mhe_rti", "sqpmethod", nlp, {
+                "qpsol": "hpipm", "qpsol_options": qp, "hess_lag": hess, "max_iter": 1,
+                "print_header": False, "print_iteration": False, "print_status": False, "print_time": False,
+                "error_on_fail": False, "calc_lam_p": False})
+        self._bounds()
+
+    def _success(self, stats) -> bool:
+        if self.method == "rti":  # one step by design: "maximum iterations" is the normal end
+            return stats["return_status"] in ("Maximum_Iterations_Exceeded", "Solve_Succeeded")
+        return bool(stats["success"])
+
+
+def make_window_nlp(settings: Settings) -> _WindowNLP:
+    if settings.solver == "ipopt":
+        return CollocationNLP(settings)
+    return EliminatedNLP(settings, settings.solver)

@@ -1,0 +1,210 @@
+"""``airdata bench``: time and accuracy of every estimator mode on one recorded flight.
+
+One simulated flight of the ``paper`` scenario (seed 0, wind 6 m/s from 90 deg, W6 6;
+the first ``--duration`` seconds) is recorded once and replayed through each mode and
+window L, in one process, so that the ratios are fair. Per row: the solve time of each tick
+(the NLP solver call alone: median, p90, p99, max), the whole tick (``step``: the window,
+the arrival-cost update, the solve, the outputs), iterations, failed solves, and the RMSE
+of alpha_aero, beta and airspeed after ``--skip`` seconds beside the trivial baselines.
+The paper's figure (0.0520 s per MHE iteration at L = 20, 2.5 GHz Core i7, MATLAB + CasADi
++ IPOPT) is printed beside the table. A benchmark, not a test: nothing here fails on a
+slow machine.
+
+Modes: ``ipopt``, ``fast``, ``rti`` (mhe_nlp.py says what each is) and ``ekf`` (no window:
+one row). ``do-mpc`` (the issue's comparison with do-mpc's MHE class) is not built yet.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import pathlib
+import platform
+import sys
+import time
+
+MODES = ("ipopt", "fast", "rti", "ekf")
+PAPER_MS = 52.0  # seed section V: 0.0520 s per MHE iteration at L = 20
+
+
+class BenchError(Exception):
+    user_error = True
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("--quick", action="store_true",
+                        help="a small subset in seconds (90 s of flight, L = 20; what CI runs)")
+    parser.add_argument("--json", metavar="OUT.json", help="write the rows as a JSON list")
+    parser.add_argument("--modes", default=",".join(MODES), help=f"comma-separated (default {','.join(MODES)})")
+    parser.add_argument("--windows", default="10,20,50,100", help="comma-separated L (default 10,20,50,100)")
+    parser.add_argument("--duration", type=float, default=400.0, help="seconds of flight (default 400)")
+    parser.add_argument("--skip", type=float, default=100.0, help="seconds left out of the RMSE (default 100)")
+
+
+def machine() -> str:
+    model = platform.processor() or "unknown CPU"
+    try:
+        for line in pathlib.Path("/proc/cpuinfo").read_text().splitlines():
+            if line.startswith("model name"):
+                model = line.split(":", 1)[1].strip()
+                break
+    except OSError:
+        pass
+    return f"{model}, {os.cpu_count()} cores, Python {platform.python_version()}"
+
+
+def _parse(args) -> tuple[list[str], list[int], float, float]:
+    modes = [m.strip() for m in args.modes.split(",") if m.strip()]
+    bad = [m for m in modes if m not in MODES]
+    if bad:
+        raise BenchError(f"--modes: unknown mode {bad[0]!r} (modes: {', '.join(MODES)})")
+    try:
+        windows = [int(w) for w in args.windows.split(",") if w.strip()]
+    except ValueError:
+        raise BenchError(f"--windows: not a list of integers: {args.windows!r}") from None
+    if not windows or min(windows) < 1:
+        raise BenchError("--windows: each L must be at least 1")
+    duration, skip = args.duration, args.skip
+    if args.quick:
+        windows, duration, skip = [20], min(duration, 90.0), min(skip, 30.0)
+    if not duration > skip >= 0.0:
+        raise BenchError("need --duration > --skip >= 0")
+    return modes, windows, duration, skip
+
+
+def _percentiles(values_ms):
+    import numpy as np
+
+    v = np.asarray(values_ms)
+    return {"median_ms": float(np.median(v)), "p90_ms": float(np.percentile(v, 90)),
+            "p99_ms": float(np.percentile(v, 99)), "max_ms": float(v.max())}
+
+
+def run_one(mode: str, window: int | None, samples, truth, skip: float) -> dict:
+    """Replay ``samples`` through one mode; timing, iterations and accuracy."""
+    import numpy as np
+    from tqdm import tqdm
+
+    from airdata_estimator.estimators import make_estimator
+    from airdata_estimator.evaluation import evaluate
+    from airdata_estimator.samples import COLUMNS
+    from airdata_estimator.settings import load_settings
+
+    from sim_bridge import to_estimator_sample
+
+    if mode == "ekf":
+        estimator = make_estimator("ekf", load_settings("default"))
+    else:
+        estimator = make_estimator("mhe", load_settings("default", solver=mode, window=window))
+    inputs = [to_estimator_sample(s) for s in samples]
+    rows, solve_ms, tick_ms, iterations, failed = [], [], [], [], 0
+    for s in tqdm(inputs, desc=f"bench {mode} L={window or '-'}", unit="tick", file=sys.stderr,
+                  leave=False, mininterval=1.0):
+        t0 = time.perf_counter()
+        est = estimator.step(s)
+        elapsed = time.perf_counter() - t0
+        rows.append(est.row())
+        if est.valid:
+            solve_ms.append(1e3 * est.solver.solve_time)
+            tick_ms.append(1e3 * elapsed)
+            iterations.append(est.solver.iterations)
+            failed += not est.solver.success
+    table = np.array(rows)
+    ev = evaluate({c: table[:, i] for i, c in enumerate(COLUMNS)}, truth, skip)
+    row = {"mode": mode, "window": window, **_percentiles(solve_ms),
+           "rmse_alpha_aero_deg": ev.rmse["alpha_aero_deg"], "rmse_beta_deg": ev.rmse["beta_deg"],
+           "rmse_airspeed_mps": ev.rmse["airspeed_mps"],
+           "tick_median_ms": float(np.median(tick_ms)), "tick_p99_ms": float(np.percentile(tick_ms, 99)),
+           "iterations_mean": float(np.mean(iterations)), "failed_solves": failed, "ticks": len(solve_ms),
+           "baseline_alpha_deg": ev.baselines["alpha_aero_deg"], "baseline_beta_deg": ev.baselines["beta_deg"],
+           "baseline_airspeed_mps": ev.baselines["airspeed_mps"]}
+    return row
+
+
+def format_rows(rows: list[dict]) -> str:
+    ref = {r["window"]: r for r in rows if r["mode"] == "ipopt"}
+    out = ["| mode | L | solve median ms | p90 | p99 | max | tick median ms | iterations | failed | "
+           "alpha_aero deg | beta deg | airspeed m/s | RMSE vs ipopt (alpha, beta, airspeed) |",
+           "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+    for r in rows:
+        base = ref.get(r["window"])
+        if base and r["mode"] != "ipopt":
+            ratios = ", ".join(f"{100 * (r[k] / base[k] - 1):+.1f}%" for k in
+                               ("rmse_alpha_aero_deg", "rmse_beta_deg", "rmse_airspeed_mps"))
+        else:
+            ratios = "-"
+        out.append(f"| {r['mode']} | {r['window'] or '-'} | {r['median_ms']:.2f} | {r['p90_ms']:.2f} | "
+                   f"{r['p99_ms']:.2f} | {r['max_ms']:.2f} | {r['tick_median_ms']:.2f} | {r['iterations_mean']:.1f} | "
+                   f"{r['failed_solves']} | {r['rmse_alpha_aero_deg']:.3f} | {r['rmse_beta_deg']:.3f} | "
+                   f"{r['rmse_airspeed_mps']:.4f} | {ratios} |")
+    b = rows[0]
+    out.append(f"| trivial baseline | | | | | | | | | {b['baseline_alpha_deg']:.3f} | {b['baseline_beta_deg']:.3f} | "
+               f"{b['baseline_airspeed_mps']:.4f} | alpha = pitch - GNSS flight-path angle, beta = 0, airspeed = pitot |")
+    return "\n".join(out)
+
+
+def goals(rows: list[dict]) -> list[str]:
+    """The issue's goals at L = 20, each MET or MISSED with the measured number."""
+    by = {(r["mode"], r["window"]): r for r in rows}
+    lines = []
+    ref = by.get(("ipopt", 20))
+
+    def within(r):
+        worst = max(r[k] / ref[k] - 1.0 for k in ("rmse_alpha_aero_deg", "rmse_beta_deg", "rmse_airspeed_mps"))
+        return worst <= 0.05, worst
+
+    for mode, limit in (("fast", 2.0), ("rti", 0.5)):
+        r = by.get((mode, 20))
+        if r is None:
+            continue
+        ok_t = r["median_ms"] <= limit
+        line = f"{mode} at L = 20: solve median {r['median_ms']:.2f} ms (goal <= {limit} ms: {'MET' if ok_t else 'MISSED'})"
+        if ref:
+            ok_a, worst = within(r)
+            line += f"; worst RMSE change vs ipopt {100 * worst:+.1f}% (goal <= +5%: {'MET' if ok_a else 'MISSED'})"
+        lines.append(line)
+    for mode in ("ipopt", "fast", "rti"):
+        small, large = by.get((mode, 10)), by.get((mode, 100))
+        if small and large:
+            ratio = large["median_ms"] / small["median_ms"]
+            lines.append(f"{mode}: solve median L = 100 / L = 10 = {ratio:.1f} (linear growth allows <= 10: "
+                         f"{'MET' if ratio <= 10.0 else 'MISSED'})")
+    lines.append("do-mpc: not built yet, so the 'fast at least 10x faster than do-mpc' goal is NOT measured")
+    lines.append("node end-to-end latency: not in this benchmark yet (NOT measured)")
+    return lines
+
+
+def main(args: argparse.Namespace) -> int:
+    modes, windows, duration, skip = _parse(args)
+    if args.json:
+        try:
+            pathlib.Path(args.json).parent.mkdir(parents=True, exist_ok=True)
+        except OSError as exc:
+            raise BenchError(f"--json: cannot create the folder of {args.json}: {exc.strerror}") from None
+    from uav_sim.airframe import load_airframe
+    from uav_sim.scenarios import get_scenario
+    from uav_sim.simulator import SimConfig, Simulator, WindConfig
+
+    from sim_bridge import truth_columns
+
+    sys.stderr.write(f"bench: simulating {duration:g} s of the paper scenario ...\n")
+    samples = Simulator(load_airframe("x8"), get_scenario("paper"),
+                        SimConfig(wind=WindConfig(6.0, 90.0, 6.0), seed=0)).run(duration)
+    truth = truth_columns(samples)
+    rows = []
+    for mode in modes:
+        for window in ([None] if mode == "ekf" else windows):
+            rows.append(run_one(mode, window, samples, truth, skip))
+            r = rows[-1]
+            sys.stderr.write(f"bench: {mode} L={window or '-'}: solve median {r['median_ms']:.2f} ms, "
+                             f"alpha_aero {r['rmse_alpha_aero_deg']:.3f} deg\n")
+    print(f"airdata bench, {time.strftime('%Y-%m-%d')}, {machine()}")
+    print(f"flight: paper scenario, seed 0, wind 6 m/s from 90 deg, {duration:g} s, RMSE after {skip:g} s; "
+          f"paper: {PAPER_MS} ms per MHE iteration at L = 20 (2.5 GHz Core i7, MATLAB + CasADi + IPOPT)\n")
+    print(format_rows(rows))
+    print()
+    for line in goals(rows):
+        print(line)
+    if args.json:
+        pathlib.Path(args.json).write_text(json.dumps(rows, indent=2))
+    return 0
