@@ -26,6 +26,9 @@ def main() -> None:
         rclpy.spin(node)
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
+    except Exception:
+        if rclpy.ok():  # after SIGINT the context is shut down: "context is not valid" is a normal stop
+            raise
     finally:
         node.destroy_node()
         rclpy.try_shutdown()

@@ -411,10 +411,13 @@ def main(args=None) -> None:
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
     except Exception as exc:
-        if not getattr(exc, "user_error", False):
+        if not rclpy.ok():  # SIGINT shut the context down under a callback or a wait (an rclpy
+            pass  # race: "context is not valid" from publish or the wait set): a normal stop
+        elif not getattr(exc, "user_error", False):
             raise
-        sys.stderr.write(f"estimator_node: error: {exc}\n")  # a bad parameter: one line, exit 2
-        code = 2
+        else:
+            sys.stderr.write(f"estimator_node: error: {exc}\n")  # a bad parameter: one line, exit 2
+            code = 2
     finally:
         if node is not None:
             node.destroy_node()

@@ -182,10 +182,13 @@ def main(args=None) -> None:
     except SystemExit as end:  # shutdown_at_end
         code = int(end.code or 0)
     except Exception as exc:
-        if not getattr(exc, "user_error", False):
+        if not rclpy.ok():  # SIGINT shut the context down under a callback or a wait (an rclpy
+            pass  # race: "context is not valid" from publish or the wait set): a normal stop
+        elif not getattr(exc, "user_error", False):
             raise
-        sys.stderr.write(f"sim_node: error: {exc}\n")  # a bad parameter: one line, exit code 2
-        code = 2
+        else:
+            sys.stderr.write(f"sim_node: error: {exc}\n")  # a bad parameter: one line, exit code 2
+            code = 2
     finally:
         if node is not None:
             node.destroy_node()
