@@ -80,8 +80,8 @@ def _percentiles(values_ms):
             "p99_ms": float(np.percentile(v, 99)), "max_ms": float(v.max())}
 
 
-def run_one(mode: str, window: int | None, samples, truth, skip: float) -> dict:
-    """Replay ``samples`` through one mode; timing, iterations and accuracy."""
+def run_one(mode: str, window: int | None, inputs, truth, skip: float) -> dict:
+    """Replay ``inputs`` (estimator Samples) through one mode; timing, iterations and accuracy."""
     import numpy as np
     from tqdm import tqdm
 
@@ -90,13 +90,10 @@ def run_one(mode: str, window: int | None, samples, truth, skip: float) -> dict:
     from airdata_estimator.samples import COLUMNS
     from airdata_estimator.settings import load_settings
 
-    from sim_bridge import to_estimator_sample
-
     if mode == "ekf":
         estimator = make_estimator("ekf", load_settings("default"))
     else:
         estimator = make_estimator("mhe", load_settings("default", solver=mode, window=window))
-    inputs = [to_estimator_sample(s) for s in samples]
     rows, solve_ms, tick_ms, iterations, failed = [], [], [], [], 0
     for s in tqdm(inputs, desc=f"bench {mode} L={window or '-'}", unit="tick", file=sys.stderr,
                   leave=False, mininterval=1.0):
@@ -185,16 +182,17 @@ def main(args: argparse.Namespace) -> int:
     from uav_sim.scenarios import get_scenario
     from uav_sim.simulator import SimConfig, Simulator, WindConfig
 
-    from sim_bridge import truth_columns
+    from sim_bridge import to_estimator_sample, truth_columns
 
     sys.stderr.write(f"bench: simulating {duration:g} s of the paper scenario ...\n")
     samples = Simulator(load_airframe("x8"), get_scenario("paper"),
                         SimConfig(wind=WindConfig(6.0, 90.0, 6.0), seed=0)).run(duration)
     truth = truth_columns(samples)
+    inputs = [to_estimator_sample(s) for s in samples]
     rows = []
     for mode in modes:
         for window in ([None] if mode == "ekf" else windows):
-            rows.append(run_one(mode, window, samples, truth, skip))
+            rows.append(run_one(mode, window, inputs, truth, skip))
             r = rows[-1]
             sys.stderr.write(f"bench: {mode} L={window or '-'}: solve median {r['median_ms']:.2f} ms, "
                              f"alpha_aero {r['rmse_alpha_aero_deg']:.3f} deg\n")

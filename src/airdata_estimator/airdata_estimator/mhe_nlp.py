@@ -56,6 +56,23 @@ def parameters(U, Z, x_hat, p_hat, P_inv, R_inv, c, w6) -> np.ndarray:
                            np.asarray(P_inv).ravel(order="F"), R_inv, [c, w6]])
 
 
+def _least_squares(P, X, PS, EU, EV, W):
+    """The cost of eq. 25 as (arrival term, residual vector r, weights w_r): the cost is
+    arrival + sum(w_r * r^2). ``PS`` is p at each sample (the same symbol L + 1 times when
+    p is one variable); the per-sample rows are (z_j - h (2), eta_u,j (4), eta_vt,j (3))."""
+    res, weights = [], []
+    for j in range(len(X)):
+        u = model.corrected_input(P["U"][:, j], EU[j])
+        res += [P["Z"][:, j] - model.measurement(X[j], u, PS[j]), EU[j]]
+        weights += [P["R_inv"], ca.DM(1.0 / W[3:])]
+        if j < len(EV):
+            res.append(EV[j])
+            weights.append(ca.DM(1.0 / W[:3]))
+    e0 = ca.vertcat(X[0] - P["x_hat"], PS[0] - P["p_hat"])
+    arrival = P["c"] * ca.mtimes([e0.T, P["P_inv"], e0])
+    return arrival, ca.vertcat(*res), ca.vertcat(*weights)
+
+
 class _Layout:
     """Named slices of the decision vector."""
 
@@ -175,20 +192,12 @@ class CollocationNLP(_WindowNLP):
         for j in range(L):
             TH.append(lay.take(f"th{j}", NX * d))
             EV.append(lay.take(f"ev{j}", NX))
-        W = np.array(s.W)
-        Wq_inv, Wu_inv = 1.0 / W[:3], 1.0 / W[3:]
-        U, Z = P["U"], P["Z"]
-        e0 = ca.vertcat(X[0] - P["x_hat"], p - P["p_hat"])
-        J = P["c"] * ca.mtimes([e0.T, P["P_inv"], e0])
+        arrival, res, wres = _least_squares(P, X, [p] * (L + 1), EU, EV, np.array(s.W))
+        J = arrival + ca.sum1(wres * res ** 2)
         g = []
-        for j in range(L + 1):
-            u = model.corrected_input(U[:, j], EU[j])
-            r = Z[:, j] - model.measurement(X[j], u, p)
-            J += ca.sum1(P["R_inv"] * r ** 2) + ca.sum1(Wu_inv * EU[j] ** 2)
         for j in range(L):
-            u = model.corrected_input(U[:, j], EU[j])
+            u = model.corrected_input(P["U"][:, j], EU[j])
             th = ca.reshape(TH[j], NX, d)
-            J += ca.sum1(Wq_inv * EV[j] ** 2)
             noise = model.turbulence_noise(u, p, EV[j], dt, P["w6"])  # integrates to w over one interval
             thetas = [X[j]] + [th[:, i] for i in range(d)]
             for i in range(1, d + 1):  # eq. 26 on tau in [0, 1]
@@ -236,26 +245,15 @@ class EliminatedNLP(_WindowNLP):
         EU.append(lay.take(f"eu{L}", NE))  # ... carried into the last stage's state
         nx.append(NX + NP + NE)
         nu.append(0)
-        W = np.array(s.W)
-        U, Z = P["U"], P["Z"]
-        res, weights, g = [], [], []
-        for j in range(L + 1):
-            u = model.corrected_input(U[:, j], EU[j])
-            res += [Z[:, j] - model.measurement(X[j], u, PS[j]), EU[j]]
-            weights += [P["R_inv"], ca.DM(1.0 / W[3:])]
-            if j == L:
-                break
-            res.append(EV[j])
-            weights.append(ca.DM(1.0 / W[:3]))
+        arrival, r, wr = _least_squares(P, X, PS, EU, EV, np.array(s.W))
+        g = []
+        for j in range(L):
+            u = model.corrected_input(P["U"][:, j], EU[j])
             lam = -dt * model.vbar_a(u, PS[j]) / model.length_scales(u[7])  # eq. 19 over one interval
             phi, psi = step(lam)
             g += [X[j + 1] - (phi * X[j] + psi * model.turbulence_noise(u, PS[j], EV[j], dt, P["w6"])),
                   PS[j + 1] - PS[j]]
-            if j == L - 1:
-                g.append(EU[L] - eun)
-        r, wr = ca.vertcat(*res), ca.vertcat(*weights)
-        e0 = ca.vertcat(X[0] - P["x_hat"], PS[0] - P["p_hat"])
-        arrival = P["c"] * ca.mtimes([e0.T, P["P_inv"], e0])
+        g.append(EU[L] - eun)
         w = lay.vector()
         nlp = {"x": w, "p": par, "f": arrival + ca.sum1(wr * r ** 2), "g": ca.vertcat(*g)}
         Jr = ca.jacobian(r, w)
