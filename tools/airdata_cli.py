@@ -32,6 +32,11 @@ COMMANDS: dict[str, tuple[str, str]] = {
     "estimate": ("airdata_estimator.cli_estimate", "run the MHE or the EKF over a flight log (CSV)"),
     "evaluate": ("airdata_estimator.cli_evaluate", "RMSE of an estimate against a simulated flight's truth"),
     "bench": ("cmd_bench", "time and accuracy of every estimator mode (ipopt, fast, rti, ekf) on one flight"),
+    "import": ("cmd_import", "convert another log format (alfa: mavros CSVs) to the canonical flight log"),
+    "discrepancy": ("cmd_discrepancy", "where a simulator model and a flight log disagree, the missing effect, "
+                                       "and the gap before/after adding it"),
+    "discrepancy-check": ("cmd_discrepancy_check", "how often discrepancy names the right hidden effect "
+                                                   "(11 effects x seeds, null, pairs; an hour)"),
     "reproduce": ("cmd_reproduce", "the paper's results table over 5 seeds and 3 other winds (minutes)"),
 }
 

@@ -21,7 +21,7 @@ import casadi as ca
 import numpy as np
 
 from . import model
-from .samples import Estimate, Sample, SolverInfo, input_vector, make_estimate, measurement_vector
+from .samples import Estimate, Sample, SolverInfo, input_vector, make_estimate, measurement_vector, with_known_lift
 from .settings import Settings
 
 
@@ -52,6 +52,7 @@ class EKF:
         self.ticks = 0
 
     def step(self, sample: Sample) -> Estimate:
+        sample = with_known_lift(sample, self.s.lift_pitch_rate, self.s.p0[5])
         t0 = time.perf_counter()
         u = input_vector(sample)
         z = measurement_vector(sample, u)

@@ -126,3 +126,26 @@ def read_flight_log(path: pathlib.Path | str, rate: float = 10.0, max_gap: float
         for i in range(len(values["t"]))
     ]
     return samples, LogReport(n_rows, skipped_bad, skipped_time, not on_grid, grid_dropped)
+
+
+def write_columns(path: pathlib.Path | str, cols: dict[str, np.ndarray]) -> int:
+    """Write equal-length columns as a canonical flight log (required columns first, then the
+    others in their order); the file appears whole or not at all. Returns the row count."""
+    path = pathlib.Path(path)
+    missing = [c for c in REQUIRED if c not in cols]
+    if missing:
+        raise FlightLogError(f"cannot write {path}: no column(s) {' '.join(missing)}")
+    names = list(REQUIRED) + [c for c in cols if c not in REQUIRED]
+    data = np.column_stack([np.asarray(cols[c], dtype=float) for c in names])
+    tmp = path.with_name(path.name + ".partial")
+    try:
+        with open(tmp, "w", newline="") as fh:
+            writer = csv.writer(fh)
+            writer.writerow(names)
+            for row in data:
+                writer.writerow([f"{v:.10g}" for v in row])
+        tmp.replace(path)
+    except OSError as exc:
+        tmp.unlink(missing_ok=True)
+        raise FlightLogError(f"cannot write {path}: {exc.strerror}") from None
+    return data.shape[0]

@@ -20,7 +20,7 @@ import numpy as np
 
 from . import model
 from .mhe_nlp import make_window_nlp, parameters
-from .samples import Estimate, Sample, SolverInfo, input_vector, make_estimate, measurement_vector
+from .samples import Estimate, Sample, SolverInfo, input_vector, make_estimate, measurement_vector, with_known_lift
 from .settings import Settings
 from .ukf import unscented_update
 
@@ -96,6 +96,7 @@ class MHE:
         self.P_hat = res.P_upd
 
     def step(self, sample: Sample) -> Estimate:
+        sample = with_known_lift(sample, self.s.lift_pitch_rate, self.s.p0[5])
         u_tilde = input_vector(sample)
         z = measurement_vector(sample, u_tilde)
         self.window.append((u_tilde, z, sample.t, sample.q))

@@ -38,6 +38,16 @@ def rotation_nb(roll: float, pitch: float, yaw: float) -> np.ndarray:
     ])
 
 
+def with_known_lift(s: Sample, k_q: float, gamma: float) -> Sample:
+    """The sample with a known pitch-rate lift moved to the measurement side (Settings.
+    lift_pitch_rate): f_z + k_q Va q, so that eq. 1's lift model sees only the part it
+    models. Va is taken as gamma times the pitot reading (the term is ~0.1-0.3 m/s^2, so
+    the few per cent this misses are negligible)."""
+    if k_q == 0.0:
+        return s
+    return dataclasses.replace(s, fz=s.fz + k_q * gamma * s.pitot * s.q)
+
+
 def input_vector(s: Sample) -> np.ndarray:
     """u-tilde (8): v^b (GNSS velocity in body axes), u_r^m, roll, pitch, yaw, h (eq. 15)."""
     vb = rotation_nb(*s.euler) @ np.asarray(s.v_ned, dtype=float)

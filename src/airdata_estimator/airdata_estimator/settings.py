@@ -62,6 +62,10 @@ class Settings:
     # a Gauss-Newton Hessian, IPOPT to convergence (the same solution); "rti" = one
     # Gauss-Newton SQP step per tick (real-time iteration) with the HPIPM QP solver.
     solver: str = "ipopt"
+    # A known pitch-rate lift term in eq. 1 (ours; the seed's eq. 1 neglects it):
+    # f_z = -K Va_bar^2 (C_L0 + C_Lalpha alpha) - k_q Va q with k_q = K C_Lq c / 2
+    # (dimensionless), e.g. as ``airdata discrepancy --model estimator`` finds it. 0: eq. 1 as printed.
+    lift_pitch_rate: float = 0.0
     max_iter: int = 100  # NLP iterations per tick (ipopt, fast)
     tol: float = 1e-8  # NLP tolerance (ipopt, fast)
 

@@ -35,3 +35,15 @@ def test_w6_auto_uses_the_steady_wind():
     assert s.w6((3.0, -4.0, 1.0)) == pytest.approx(5.0)
     assert s.w6((0.0, 0.0, 0.0)) == s.turbulence_w6_min
     assert s.replace(turbulence_w6="6").w6((0.0, 0.0, 0.0)) == 6.0
+
+
+def test_known_pitch_rate_lift_moves_to_the_measurement():
+    """Settings.lift_pitch_rate k_q: f_z + k_q Va q with Va = gamma * pitot; 0 leaves the sample alone."""
+    from airdata_estimator.samples import Sample, with_known_lift
+
+    s = Sample(1.0, -9.0, 0.2, (18.0, 0.0, 0.0), (0.0, 0.05, 0.0), 17.5, 100.0)
+    assert with_known_lift(s, 0.0, 1.0) is s
+    moved = with_known_lift(s, 0.09, 1.1)
+    assert moved.fz == pytest.approx(-9.0 + 0.09 * 1.1 * 17.5 * 0.2)
+    assert (moved.q, moved.pitot, moved.v_ned) == (s.q, s.pitot, s.v_ned)
+    assert load_settings("default").lift_pitch_rate == 0.0  # eq. 1 as printed unless configured

@@ -1,6 +1,8 @@
 """Aerodynamic and propulsive forces and moments (Beard & McLain ch. 4; seed eq. 47-52).
 
-All in body FRD. The seed's nonlinear lift and drag (eq. 47-51) act in the stability
+All in body FRD. Every function takes scalars or NumPy arrays of samples alike (the
+simulator calls them per step, the discrepancy workflow once for a whole flight).
+The seed's nonlinear lift and drag (eq. 47-51) act in the stability
 frame and are rotated into the body by alpha (eq. 52); the lateral force and the moments
 are linear in the stability derivatives. Gravity is added by :func:`forces_and_moments`
 so that its result is the total external force, as in Beard & McLain.
@@ -9,6 +11,9 @@ from __future__ import annotations
 
 import dataclasses
 import math
+
+import numpy as np
+from scipy.special import expit
 
 from .airframe import Airframe
 
@@ -37,17 +42,11 @@ class Airflow:
 
 def airflow_from_relative(ur: float, vr: float, wr: float) -> Airflow:
     """Seed eq. 2-4: Va = |v_r|, alpha = atan(w_r / u_r), beta = asin(v_r / Va)."""
-    Va = math.sqrt(ur * ur + vr * vr + wr * wr)
-    alpha = math.atan2(wr, ur)
-    beta = math.asin(vr / Va) if Va > 0.0 else 0.0
+    Va = np.sqrt(ur * ur + vr * vr + wr * wr)
+    alpha = np.arctan2(wr, ur)
+    beta = np.arcsin(np.divide(vr, Va, out=np.zeros_like(Va * 1.0), where=Va > 0.0)) if np.ndim(Va) else (
+        math.asin(vr / Va) if Va > 0.0 else 0.0)
     return Airflow(Va, alpha, beta, ur, vr, wr)
-
-
-def _logistic(x: float) -> float:
-    if x >= 0.0:
-        return 1.0 / (1.0 + math.exp(-x))
-    ex = math.exp(x)
-    return ex / (1.0 + ex)
 
 
 def blending(alpha: float, M: float, alpha0: float) -> float:
@@ -57,14 +56,14 @@ def blending(alpha: float, M: float, alpha0: float) -> float:
     (1 + A + B) / ((1 + A)(1 + B)) = 1 - A B / ((1 + A)(1 + B)) = 1 - s(ln A) s(ln B),
     s the logistic function; this form never overflows.
     """
-    return 1.0 - _logistic(-M * (alpha - alpha0)) * _logistic(M * (alpha + alpha0))
+    return 1.0 - expit(-M * (alpha - alpha0)) * expit(M * (alpha + alpha0))
 
 
 def lift_coefficient(af: Airframe, alpha: float) -> float:
     """Seed eq. 48: C_L(alpha) = (1 - zeta)(C_L0 + C_Lalpha alpha) + zeta 2 sign(a) sin^2 a cos a."""
     lf = af.lift
     zeta = blending(alpha, lf.M, lf.alpha0)
-    flat_plate = 2.0 * math.copysign(1.0, alpha) * math.sin(alpha) ** 2 * math.cos(alpha)
+    flat_plate = 2.0 * np.sign(alpha) * np.sin(alpha) ** 2 * np.cos(alpha)
     return (1.0 - zeta) * (lf.C_L0 + lf.C_Lalpha * alpha) + zeta * flat_plate
 
 
@@ -73,7 +72,7 @@ def drag_coefficient(af: Airframe, alpha: float) -> float:
     lf = af.lift
     zeta = blending(alpha, lf.M, lf.alpha0)
     induced = (lf.C_L0 + lf.C_Lalpha * alpha) ** 2 / (math.pi * af.drag.e * af.aspect_ratio)
-    flat_plate = 2.0 * math.copysign(1.0, alpha) * math.sin(alpha) ** 3
+    flat_plate = 2.0 * np.sign(alpha) * np.sin(alpha) ** 3
     return af.drag.C_Dp + (1.0 - zeta) * induced + zeta * flat_plate
 
 
@@ -103,7 +102,7 @@ def propeller(af: Airframe, Va: float, throttle: float) -> tuple[float, float]:
     a = pr.C_Q0 * rho * D ** 5 / (2.0 * math.pi) ** 2
     b = pr.C_Q1 * rho * D ** 4 * Va / (2.0 * math.pi) + KQ * KV / pr.R_motor
     c = pr.C_Q2 * rho * D ** 3 * Va ** 2 - KQ * V_in / pr.R_motor + KQ * pr.i0
-    omega = (-b + math.sqrt(b * b - 4.0 * a * c)) / (2.0 * a)
+    omega = (-b + np.sqrt(b * b - 4.0 * a * c)) / (2.0 * a)
     thrust = (rho * D ** 4 * pr.C_T0 * omega ** 2 / (4.0 * math.pi ** 2)
               + rho * D ** 3 * pr.C_T1 * Va * omega / (2.0 * math.pi)
               + rho * D ** 2 * pr.C_T2 * Va ** 2)
@@ -150,7 +149,7 @@ def forces_and_moments(af: Airframe, gravity_body: tuple[float, float, float], r
     lift = qbar_S * (lift_coefficient(af, alpha) + af.lift.C_Lq * c_2V * q + af.lift.C_Ldelta_e * de)
     drag = qbar_S * (drag_coefficient(af, alpha) + af.drag.C_Dq * c_2V * q + _elevator_drag(af, de))
     # Seed eq. 52 (as forces): stability axes -> body axes.
-    ca, sa = math.cos(alpha), math.sin(alpha)
+    ca, sa = np.cos(alpha), np.sin(alpha)
     fx_aero = -ca * drag + sa * lift
     fz_aero = -sa * drag - ca * lift
 

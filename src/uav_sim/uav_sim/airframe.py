@@ -162,6 +162,35 @@ class Controls:
 
 
 @dataclasses.dataclass(frozen=True)
+class SensorErrors:
+    """Installation errors of this aircraft's sensors (what a calibration would find); all
+    neutral by default. The simulator applies them (sensors.py); the discrepancy workflow
+    (``airdata discrepancy``) writes the ones it identifies. Identifiers as in effects.py.
+
+    - pitot_offset: m/s added to the pitot reading;
+    - pitot_density_ratio: true air density over the density the airspeed sensor converts
+      its differential pressure with: the reading is multiplied by its square root;
+    - accel_bias_x/y/z: m/s^2 added to that accelerometer axis (body FRD);
+    - accel_scale_z: factor on the z accelerometer reading;
+    - gnss_velocity_delay: s by which the GNSS velocity lags the truth.
+    """
+
+    pitot_offset: float = 0.0
+    pitot_density_ratio: float = 1.0
+    accel_bias_x: float = 0.0
+    accel_bias_y: float = 0.0
+    accel_bias_z: float = 0.0
+    accel_scale_z: float = 1.0
+    gnss_velocity_delay: float = 0.0
+
+    def __post_init__(self) -> None:
+        if not self.pitot_density_ratio > 0.0 or not self.accel_scale_z > 0.0:
+            raise AirframeError("sensor_errors.pitot_density_ratio and accel_scale_z must be positive")
+        if not 0.0 <= self.gnss_velocity_delay <= 2.0:
+            raise AirframeError(f"sensor_errors.gnss_velocity_delay must be in [0, 2] s, not {self.gnss_velocity_delay}")
+
+
+@dataclasses.dataclass(frozen=True)
 class Airframe:
     name: str
     source: str
@@ -180,6 +209,7 @@ class Airframe:
     trim_airspeed: float = 18.0  # m/s, the cruise airspeed the autopilot is tuned at
     # The pitot's true scale: the reading is u_r / pitot_scale (the estimator's gamma).
     pitot_scale: float = 1.0
+    sensor_errors: SensorErrors = SensorErrors()
 
     @property
     def K(self) -> float:

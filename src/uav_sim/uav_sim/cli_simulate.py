@@ -7,6 +7,7 @@ import sys
 import time
 
 from .airframe import load_airframe
+from .effects import CATALOGUE, EffectError, apply_effects, parse_effect
 from .flightlog import check_writable, write_flight_log
 from .scenarios import SCENARIOS, get_scenario
 from .sensors import SensorConfig
@@ -41,12 +42,18 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="wind speed 6 m above ground driving the turbulence, m/s (default: --wind-speed)")
     parser.add_argument("--pitot-scale", type=_number("pitot scale", 0.0, strict=True), default=None,
                         help="true pitot scale gamma: reading = u_r / gamma (default: the airframe's, 1)")
+    parser.add_argument("--hidden-effect", action="append", default=[], metavar="NAME=VALUE",
+                        help="fly with a catalogue effect added to the truth (repeatable; effects.py and README: "
+                             f"{', '.join(CATALOGUE)}); the log does not reveal it")
     parser.add_argument("--out", required=True, help="flight log to write (CSV)")
 
 
 def main(args: argparse.Namespace) -> int:
     scenario = get_scenario(args.scenario)
-    airframe = load_airframe(args.airframe)
+    hidden = dict(parse_effect(text) for text in args.hidden_effect)
+    if len(hidden) < len(args.hidden_effect):
+        raise EffectError("--hidden-effect: each effect may be given once")
+    airframe = apply_effects(load_airframe(args.airframe), hidden)
     duration = scenario.duration if args.duration is None else args.duration
     check_writable(args.out)
     w6 = args.wind_speed if args.w6 is None else args.w6
@@ -66,7 +73,8 @@ def main(args: argparse.Namespace) -> int:
             bar.close()
     rows = write_flight_log(args.out, samples)
     print(f"simulate: {airframe.name}, scenario {scenario.name}, {duration:g} s, seed {args.seed}, "
-          f"wind {args.wind_speed:g} m/s from {args.wind_from:g} deg, W6 {w6:g} m/s: "
+          f"wind {args.wind_speed:g} m/s from {args.wind_from:g} deg, W6 {w6:g} m/s"
+          f"{f', {len(hidden)} hidden effect(s)' if hidden else ''}: "
           f"{rows} rows -> {args.out} ({time.monotonic() - t0:.1f} s)")
     return 0
 

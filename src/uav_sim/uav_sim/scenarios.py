@@ -19,6 +19,28 @@ steady flight, where the estimation problem is poorly observable (seed IV-D).
 
 ``straight``: level flight at 100 m, course 0, for tests.
 
+``sysid``: a system-identification flight, as flight testers fly to identify a model
+(best in calm air: ``--w6 0``). Circles for the wind, airspeeds from 12 to 24 m/s (slow
+flight approaches the stall, fast flight separates scale from offset errors), climbs and
+descents, and elevator doublets injected on top of the autopilot's command throughout
+(+-3 deg, 0.5 s each way, every 6 s: they separate the pitch-rate lift from the elevator
+lift and the angle of attack):
+
+| from t (s) | altitude (m) | course | airspeed (m/s) |
+|---|---|---|---|
+| 0   | 100 | 0 deg | trim (18) |
+| 20  | 100 | +6 deg/s circles | 18 |
+| 140 | 120 | 90 deg | 24 |
+| 200 | 120 | +6 deg/s circles | 13 |
+| 290 | 120 | 300 deg | 12 |
+| 340 | 90  | 200 deg | 18 |
+| 400 | 140 | -6 deg/s circles | 20 |
+
+480 s in all. It starts crabbed into the crosswind (``crab_start``): no start transient.
+``paper`` and ``straight`` keep their historical start, nose on the course: the published
+results include the transient that follows (and lean on its early excitation: with a
+crabbed start the paper scenario's MHE alpha_aero over 5 seeds was 0.49 instead of 0.39 deg).
+
 Each phase says from when its commands count as steady (for the closed-loop checks):
 ``settle`` seconds after the altitude reference has reached its target.
 """
@@ -37,6 +59,28 @@ class Phase:
     course: float  # rad at the phase start
     course_rate: float = 0.0  # rad/s (circles)
     label: str = ""
+    airspeed: float | None = None  # m/s; None: the airframe's trim airspeed
+
+
+@dataclasses.dataclass(frozen=True)
+class Doublets:
+    """Elevator doublets added to the autopilot's command: +amplitude for ``width`` s,
+    then -amplitude for ``width`` s, every ``period`` s from ``start`` s on."""
+
+    amplitude: float  # rad
+    width: float  # s, each half
+    period: float  # s
+    start: float  # s
+
+    def elevator(self, t: float) -> float:
+        if t < self.start:
+            return 0.0
+        phase = (t - self.start) % self.period
+        if phase < self.width:
+            return self.amplitude
+        if phase < 2.0 * self.width:
+            return -self.amplitude
+        return 0.0
 
 
 @dataclasses.dataclass(frozen=True)
@@ -46,6 +90,16 @@ class Scenario:
     start_altitude: float  # m
     start_course: float  # rad
     phases: tuple[Phase, ...]
+    doublets: Doublets | None = None
+    # Start with the heading crabbed into the steady crosswind, so that the ground course
+    # is the start course (simulator._initial_state). False: the nose on the course, as
+    # the paper scenario has always started: the autopilot then turns into the wind in the
+    # first seconds (a roll and sideslip transient of up to ~30 and ~15 deg).
+    crab_start: bool = False
+
+    def elevator_excitation(self, t: float) -> float:
+        """Elevator (rad) added to the autopilot's command at time ``t`` (s)."""
+        return 0.0 if self.doublets is None else self.doublets.elevator(t)
 
     def phase_at(self, t: float) -> Phase:
         current = self.phases[0]
@@ -55,10 +109,10 @@ class Scenario:
         return current
 
     def command(self, t: float, airspeed: float) -> Command:
-        """The autopilot's command at time ``t`` (s), flying at ``airspeed`` (m/s)."""
+        """The autopilot's command at time ``t`` (s); ``airspeed`` (m/s) where the phase gives none."""
         ph = self.phase_at(t)
         course = ph.course + ph.course_rate * (t - ph.start)
-        return Command(airspeed=airspeed, altitude=ph.altitude, course=course, course_rate=ph.course_rate)
+        return Command(airspeed=airspeed if ph.airspeed is None else ph.airspeed, altitude=ph.altitude, course=course, course_rate=ph.course_rate)
 
 
 SCENARIOS = {
@@ -75,6 +129,20 @@ SCENARIOS = {
     "straight": Scenario(
         name="straight", duration=120.0, start_altitude=100.0, start_course=0.0,
         phases=(Phase(0.0, 100.0, 0.0, 0.0, "level, course 0"),),
+    ),
+    "sysid": Scenario(
+        name="sysid", duration=480.0, start_altitude=100.0, start_course=0.0,
+        phases=(
+            Phase(0.0, 100.0, 0.0, 0.0, "level, trim"),
+            Phase(20.0, 100.0, 0.0, 2.0 * math.pi / 60.0, "circles at 18 m/s", 18.0),
+            Phase(140.0, 120.0, math.radians(90.0), 0.0, "fast, 24 m/s", 24.0),
+            Phase(200.0, 120.0, math.radians(90.0), 2.0 * math.pi / 60.0, "slow circles, 13 m/s", 13.0),
+            Phase(290.0, 120.0, math.radians(300.0), 0.0, "slow, 12 m/s", 12.0),
+            Phase(340.0, 90.0, math.radians(200.0), 0.0, "descent, 18 m/s", 18.0),
+            Phase(400.0, 140.0, math.radians(200.0), -2.0 * math.pi / 60.0, "climbing left circles, 20 m/s", 20.0),
+        ),
+        doublets=Doublets(amplitude=math.radians(3.0), width=0.5, period=6.0, start=20.0),
+        crab_start=True,
     ),
 }
 

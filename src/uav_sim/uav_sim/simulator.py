@@ -9,6 +9,7 @@ turbulence of a run unchanged.
 """
 from __future__ import annotations
 
+import collections
 import dataclasses
 import math
 
@@ -16,7 +17,7 @@ import numpy as np
 
 from .aerodynamics import Deflections
 from .airframe import Airframe
-from .autopilot import Autopilot, Command, Tuning
+from .autopilot import Autopilot, Command, Tuning, mix_controls, saturate
 from .dynamics import InertiaTerms, airflow_of_state, derivatives, gravity_direction, rk4_step
 from .rotations import R_nb, quaternion_to_euler
 from .scenarios import Scenario
@@ -89,11 +90,43 @@ class Simulator:
         self.turbulence.start_stationary(self.airspeed_command, scenario.start_altitude)
         self.x = self._initial_state()
         self.deflections = self.trim.deflections
+        # GNSS velocity history (t, v_ned) for a delayed receiver (SensorErrors.gnss_velocity_delay)
+        self._v_history: collections.deque = collections.deque()
+        self._record_velocity()
+
+    def _record_velocity(self) -> None:
+        delay = self.af.sensor_errors.gnss_velocity_delay
+        if delay <= 0.0:
+            return
+        self._v_history.append((self.t, R_nb(self.x[6:10]) @ self.x[3:6]))
+        while len(self._v_history) > 2 and self._v_history[1][0] <= self.t - delay - 1e-9:
+            self._v_history.popleft()
+
+    def _gnss_velocity(self, v_ned: np.ndarray) -> np.ndarray:
+        """The velocity a receiver lagging by the delay reports (linear interpolation in the
+        integration-step history; before the history covers the delay, the oldest value)."""
+        delay = self.af.sensor_errors.gnss_velocity_delay
+        if delay <= 0.0:
+            return v_ned
+        t_want = self.t - delay
+        times = [t for t, _ in self._v_history]
+        values = np.array([v for _, v in self._v_history])
+        return np.array([np.interp(t_want, times, values[:, i]) for i in range(3)])
 
     def _initial_state(self) -> np.ndarray:
-        """Trim at the start altitude and course; ground velocity = air-relative + wind (steady + turbulent)."""
+        """Trim at the start altitude; ground velocity = air-relative + wind (steady + turbulent).
+
+        With ``scenario.crab_start`` the heading is crabbed into the steady crosswind so that
+        the ground course is the start course (heading = course - asin(crosswind / Va));
+        otherwise the nose is on the course, which hands the autopilot a course error of up
+        to ~15 deg at t = 0 that the rudderless X8 answers with a roll-yaw transient."""
         sc, tr = self.scenario, self.trim
-        x = trim_state(tr.airspeed, tr.alpha, tr.beta, tr.phi, tr.theta, sc.start_course, sc.start_altitude)
+        w = self.wind_steady
+        heading = sc.start_course
+        if sc.crab_start:
+            crosswind = -w[0] * math.sin(sc.start_course) + w[1] * math.cos(sc.start_course)
+            heading -= math.asin(max(-0.9, min(0.9, crosswind / tr.airspeed)))
+        x = trim_state(tr.airspeed, tr.alpha, tr.beta, tr.phi, tr.theta, heading, sc.start_altitude)
         x[3:6] += R_nb(x[6:10]).T @ self.wind
         return x
 
@@ -107,8 +140,13 @@ class Simulator:
             wind = self.wind
             cmd = self.scenario.command(self.t, self.airspeed_command)
             self.deflections = self.autopilot.update(self.x, wind, cmd, cfg.dt)
+            extra = self.scenario.elevator_excitation(self.t)
+            if extra:
+                d = self.deflections
+                self.deflections = mix_controls(self.af, Deflections(saturate(d.elevator + extra, self.af.controls.max_elevator), d.aileron, d.rudder, d.throttle))
             self.x = rk4_step(self.x, cfg.dt, self.deflections, wind, self.af, self.inertia)
             self.t = round(self.t + cfg.dt, 9)
+            self._record_velocity()
             flow = airflow_of_state(self.x, self.wind)
             self.turbulence.step(cfg.dt, flow.Va, -self.x[2])
             if not np.all(np.isfinite(self.x)) or -self.x[2] < -1.0:
@@ -124,8 +162,9 @@ class Simulator:
         specific_force = np.array([fm.fx, fm.fy, fm.fz]) / m - g * np.array(gravity_direction(x))
         v_ned = R_nb(x[6:10]) @ x[3:6]
         euler = np.array(quaternion_to_euler(x[6:10]))
-        reading = read_sensors(self.config.sensors, self.sensor_rng, specific_force, x[10:13], v_ned, flow.ur,
-                               euler, -x[2], self.pitot_scale)
+        reading = read_sensors(self.config.sensors, self.sensor_rng, specific_force, x[10:13],
+                               self._gnss_velocity(v_ned), flow.ur, euler, -x[2], self.pitot_scale,
+                               self.af.sensor_errors)
         return Sample(
             t=self.t, reading=reading, deflections=self.deflections,
             command=self.scenario.command(self.t, self.airspeed_command),

@@ -1,0 +1,31 @@
+"""Importers: other log formats -> the canonical flight log (flightlog.py), one module per
+source. Each module has ``DESCRIPTION`` and ``read(path) -> Imported``; add a source by
+writing its module and its row in ``IMPORTERS`` (rosbag2/MCAP, PX4 ULog and ArduPilot
+dataflash logs are natural next ones)."""
+from __future__ import annotations
+
+import dataclasses
+import importlib
+
+import numpy as np
+
+IMPORTERS = {"alfa": "airdata_estimator.importers.alfa"}
+
+
+class ImportError_(ValueError):
+    """Bad input to an importer (printed as one line, exit code 2)."""
+
+    user_error = True
+
+
+@dataclasses.dataclass
+class Imported:
+    columns: dict[str, np.ndarray]  # canonical columns (flightlog.REQUIRED) and extra ones, equal lengths
+    notes: list[str]  # what was converted how, for the user
+
+
+def get_importer(name: str):
+    try:
+        return importlib.import_module(IMPORTERS[name])
+    except KeyError:
+        raise ImportError_(f"unknown import source '{name}' (known: {', '.join(IMPORTERS)})") from None
