@@ -23,7 +23,9 @@ PAIRS = [("pitot_scale", "accel_bias_z"), ("elevator_lift", "gnss_velocity_delay
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--seeds", type=int, default=10, help="seeds per effect and for the null case (default 10)")
     parser.add_argument("--effects", default="all", help="comma-separated effect ids, or all (default)")
+    parser.add_argument("--first-seed", type=int, default=0, help="first seed (default 0; more runs: --first-seed 10)")
     parser.add_argument("--no-pairs", action="store_true", help="skip the two-effect cases")
+    parser.add_argument("--no-null", action="store_true", help="skip the flights with no hidden effect")
     parser.add_argument("--w6", type=float, default=0.0, help="turbulence W6, m/s (default 0: calm air, as sysid "
                                                               "flights are flown)")
     parser.add_argument("--estimator", choices=("mhe", "ekf"), default="mhe")
@@ -77,10 +79,11 @@ def main(args: argparse.Namespace) -> int:
     names = list(CATALOGUE) if args.effects == "all" else [get_effect(n.strip()).id for n in args.effects.split(",")]
     cases = []
     for i, name in enumerate(names):
-        for seed in range(args.seeds):
+        for seed in range(args.first_seed, args.first_seed + args.seeds):
             value = CATALOGUE[name].realistic_value(np.random.default_rng([seed, 1000 + i]))
             cases.append(({name: value}, seed))
-    cases += [({}, 100 + seed) for seed in range(args.seeds)]
+    if not args.no_null:
+        cases += [({}, 100 + seed) for seed in range(args.first_seed, args.first_seed + args.seeds)]
     if not args.no_pairs:
         for j, (a, b) in enumerate(PAIRS):
             rng = np.random.default_rng([j, 2000])

@@ -149,8 +149,9 @@ class Workflow:
         self.resolution = dict(getattr(model, "resolution", {}) or {})
         # blocks and folds
         rel = self.t - self.t[0]
-        self.block = np.floor(rel / settings.block_s).astype(int)
-        self.n_blocks = int(self.block.max()) + 1
+        # whole blocks; a trailing remainder shorter than half a block joins the last one
+        self.n_blocks = max(1, int(round(rel[-1] / settings.block_s)))
+        self.block = np.clip(np.floor(rel / settings.block_s).astype(int), 0, self.n_blocks - 1)
         self.fold_of_block = np.arange(self.n_blocks) % settings.folds
         self.fold = self.fold_of_block[self.block]
         self.smooth_n = max(1, int(round(settings.smooth_s / max(np.median(np.diff(self.t)), 1e-9))))
@@ -358,8 +359,7 @@ class Workflow:
             cnt = np.bincount(self.block[ok], minlength=self.n_blocks)
             block_rms = np.sqrt(np.divide(sq, cnt, out=np.zeros_like(sq), where=cnt > 0))
             order = np.argsort(-block_rms)[:worst]
-            segments = [{"t_start": float(self.t[0] + b * self.settings.block_s),
-                         "t_end": float(self.t[0] + (b + 1) * self.settings.block_s),
+            segments = [{"t_start": float(self.t[self.block == b][0]), "t_end": float(self.t[self.block == b][-1]),
                          "rms": float(block_rms[b])} for b in order if cnt[b] > 0]
             by_cond = {}
             for name, x in conds.items():
