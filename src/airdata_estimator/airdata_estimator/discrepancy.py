@@ -286,9 +286,12 @@ class Workflow:
         return len(r) * (1.0 - rho) / (1.0 + rho)
 
     # -- the workflow --------------------------------------------------------------------
+    def _gap(self, residuals: dict[str, np.ndarray]) -> dict[str, float]:
+        """Per channel: RMS of the smoothed residual (the module docstring's gap)."""
+        return {c: _rms(_smooth(residuals[c], self.smooth_n)) for c in self.channels}
+
     def _gaps(self, fits: list[dict[str, float]]) -> dict[str, float]:
-        res = self._cv_residuals(fits)
-        return {c: _rms(_smooth(res[c], self.smooth_n)) for c in self.channels}
+        return self._gap(self._cv_residuals(fits))
 
     def run(self, progress=None) -> Result:
         """The whole workflow; ``progress(text)`` is called once per candidate and round."""
@@ -334,11 +337,9 @@ class Workflow:
             base_fits, base_full, base_cv = chosen[1], chosen[2], chosen[3]
         before = self._cv_residuals([{} for _ in folds])
         after = self._cv_residuals(base_fits)
-        n = self.smooth_n
         return Result(
             rounds=rounds, named=named, parameters={k: base_full[k] for k in named},
-            gap_before={c: _rms(_smooth(before[c], n)) for c in self.channels},
-            gap_after={c: _rms(_smooth(after[c], n)) for c in self.channels},
+            gap_before=self._gap(before), gap_after=self._gap(after),
             rms_before={c: _rms(before[c]) for c in self.channels},
             rms_after={c: _rms(after[c]) for c in self.channels},
             skipped=dict(getattr(self.model, "skipped", {})), sigma=dict(self.sigma),

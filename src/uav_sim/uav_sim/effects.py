@@ -84,10 +84,6 @@ CATALOGUE: dict[str, Effect] = {e.id: e for e in (
            "factor", 1.0, (0.7, 1.3), channel="fz", realistic=(0.05, 0.15)),
 )}
 
-# Effects whose fitted form needs the flight's control inputs (thrust and the force model).
-FORCE_MODEL_COLUMNS = ("elevator", "aileron", "rudder", "throttle")
-
-
 def get_effect(name: str) -> Effect:
     try:
         return CATALOGUE[name]

@@ -103,8 +103,10 @@ class AirframeModel:
         self.skipped: dict[str, str] = {}
         if fl.controls is None:
             self.channels = tuple(c for c in CHANNELS if c != "fx")
-            self.skipped["elevator_lift"] = ("the log has no control columns (elevator, aileron, rudder, "
-                                             "throttle): its fitted form needs the elevator")
+            for e in CATALOGUE.values():
+                if e.needs:
+                    self.skipped[e.id] = (f"the log has no control columns ({', '.join(CONTROLS)}): "
+                                          f"its fitted form needs {', '.join(e.needs)}")
         else:
             self.channels = CHANNELS
         self._cache: dict = {}
@@ -144,19 +146,23 @@ class AirframeModel:
         return airflow_from_relative(vr[:, 0], vr[:, 1], vr[:, 2])
 
     def _forces(self, af: Airframe, nuisance) -> tuple[np.ndarray, np.ndarray]:
-        """Aerodynamic + propulsive specific force (n, 3) and u_r (n,), cached per airframe."""
+        """Predicted specific force (n, 3) and u_r (n,), cached per airframe and nuisance."""
         key = (af.lift, af.environment, af.sensor_errors.gnss_velocity_delay,
                None if nuisance is None else np.asarray(nuisance, dtype=float).tobytes())
         if key not in self._cache:
-            fl = self.flight
             flow = self.airflow(af.sensor_errors.gnss_velocity_delay, nuisance)
-            c = fl.controls if fl.controls is not None else np.zeros((len(fl.t), 4))
-            fm = forces_and_moments(af, (0.0, 0.0, 0.0), tuple(fl.rates.T), flow,
-                                    Deflections(c[:, 0], c[:, 1], c[:, 2], c[:, 3]))
             if len(self._cache) > 256:
                 self._cache.clear()
-            self._cache[key] = (np.column_stack([fm.fx, fm.fy, fm.fz]) / af.mass, flow.ur)
+            self._cache[key] = (self._specific_force(af, flow, nuisance), flow.ur)
         return self._cache[key]
+
+    def _specific_force(self, af: Airframe, flow, nuisance) -> np.ndarray:
+        """Aerodynamic + propulsive force over the mass (n, 3) at ``flow``: the simulator's force model."""
+        fl = self.flight
+        c = fl.controls if fl.controls is not None else np.zeros((len(fl.t), 4))
+        fm = forces_and_moments(af, (0.0, 0.0, 0.0), tuple(fl.rates.T), flow,
+                                Deflections(c[:, 0], c[:, 1], c[:, 2], c[:, 3]))
+        return np.column_stack([fm.fx, fm.fy, fm.fz]) / af.mass
 
     def predict(self, effects: dict[str, float], nuisance: np.ndarray | None = None) -> dict[str, np.ndarray]:
         """Every channel as the model with ``effects`` (id -> value) and the wind correction
@@ -226,22 +232,16 @@ class LiftOnlyModel(AirframeModel):
         """The estimator's k_q = K C_Lq c / 2 (Settings.lift_pitch_rate) of a fitted C_Lq."""
         return self.airframe.K * C_Lq * self.airframe.geometry.c / 2.0
 
-    def _forces(self, af: Airframe, nuisance) -> tuple[np.ndarray, np.ndarray]:
-        key = ("lift-only", af.lift, af.environment, af.sensor_errors.gnss_velocity_delay,
-               None if nuisance is None else np.asarray(nuisance, dtype=float).tobytes())
-        if key not in self._cache:
-            fl = self.flight
-            flow = self.airflow(af.sensor_errors.gnss_velocity_delay, nuisance)
-            lf = af.lift
-            if nuisance is not None:
-                d_cl0, d_cla = np.asarray(nuisance, dtype=float)[self._n_wind:]
-                lf = dataclasses.replace(lf, C_L0=lf.C_L0 + d_cl0, C_Lalpha=lf.C_Lalpha + d_cla)
-            elevator = fl.controls[:, 0] if fl.controls is not None else 0.0
-            cl = (lf.C_L0 + lf.C_Lalpha * flow.alpha + lf.C_Lq * af.geometry.c / (2.0 * flow.Va) * fl.rates[:, 1]
-                  + lf.C_Ldelta_e * elevator)
-            fz = -0.5 * af.environment.rho * af.geometry.S / af.mass * flow.Va ** 2 * cl
-            zeros = np.zeros_like(fz)
-            if len(self._cache) > 256:
-                self._cache.clear()
-            self._cache[key] = (np.column_stack([zeros, zeros, fz]), flow.ur)
-        return self._cache[key]
+    def _specific_force(self, af: Airframe, flow, nuisance) -> np.ndarray:
+        """Eq. 1's f_z (n, 3 with zero x, y), with the nuisance's C_L0, C_Lalpha corrections."""
+        fl = self.flight
+        lf = af.lift
+        if nuisance is not None:
+            d_cl0, d_cla = np.asarray(nuisance, dtype=float)[self._n_wind:]
+            lf = dataclasses.replace(lf, C_L0=lf.C_L0 + d_cl0, C_Lalpha=lf.C_Lalpha + d_cla)
+        elevator = fl.controls[:, 0] if fl.controls is not None else 0.0
+        cl = (lf.C_L0 + lf.C_Lalpha * flow.alpha + lf.C_Lq * af.geometry.c / (2.0 * flow.Va) * fl.rates[:, 1]
+              + lf.C_Ldelta_e * elevator)
+        fz = -0.5 * af.environment.rho * af.geometry.S / af.mass * flow.Va ** 2 * cl
+        zeros = np.zeros_like(fz)
+        return np.column_stack([zeros, zeros, fz])
