@@ -9,9 +9,11 @@ attitude, which the node interpolates), /mavros/global_position/raw/gps_vel (ENU
 (nav_info/airspeed 'measured', ~19 Hz) as the equivalent differential pressure
 0.5 rho V^2 with rho = 1.225 kg/m^3 (ALFA has no diff_pressure topic; the node converts
 back with the same rho). Asserted only what is physically defensible: no NaN, the node
-survives, and after convergence the mean wind points within 45 deg of ArduPilot's. The
-last does not hold yet: it is a strict xfail (it fails the suite once it passes, so that
-the marker goes).
+survives, and after convergence the mean wind points within 45 deg of ArduPilot's.
+ArduPilot's wind as this 2018 mavros logged it points where the wind comes FROM; it is
+turned into the air's velocity by the importer's ``ardupilot_air_velocity_enu`` (its
+docstring has the mavros history). Compared as logged, the two pointed about 165 deg apart,
+which was a strict xfail here until 2026-12-12.
 """
 from __future__ import annotations
 
@@ -21,6 +23,8 @@ import pathlib
 
 import numpy as np
 import pytest
+
+from airdata_estimator.importers.alfa import ardupilot_air_velocity_enu
 
 ALFA = pathlib.Path(__file__).resolve().parents[2] / "shared" / "data" / "alfa"
 PREFIX = "carbonZ_2018-07-18-15-53-31_1_engine_failure-"
@@ -125,8 +129,8 @@ def _replay(launch, ros) -> dict:
     tw = np.array([m.header.stamp.sec + 1e-9 * m.header.stamp.nanosec for m in wind])
     assert np.all(np.isfinite(w))
     ref_t = _stamps(ref) - t0
-    ref_w = np.column_stack([np.interp(tw, ref_t, ref["field.twist.linear.x"]),
-                             np.interp(tw, ref_t, ref["field.twist.linear.y"])])
+    ref_w = np.column_stack(ardupilot_air_velocity_enu(np.interp(tw, ref_t, ref["field.twist.linear.x"]),
+                                                       np.interp(tw, ref_t, ref["field.twist.linear.y"])))
     late = tw >= tw[0] + 60.0  # after convergence (the first minute: circles after take-off)
     diff = w[late] - ref_w[late]
     rms = float(np.sqrt(np.mean(np.sum(diff ** 2, axis=1))))
@@ -147,8 +151,5 @@ def test_alfa_replay_through_mavros_profile(launch, ros):
 
 
 @pytest.mark.skipif(not ALFA.is_dir(), reason="../shared/data/alfa is not beside this checkout")
-@pytest.mark.xfail(strict=True, reason="known miss (2026-12-12, handed to the real-flights issue): with the "
-                   "simulation tuning, the mean wind on ALFA is 1.8 m/s pointing about 165 deg away from "
-                   "ArduPilot's 2.0 m/s (RMS difference 4.1 m/s); freeing gamma did not change it")
 def test_alfa_wind_direction_agrees_with_ardupilot(launch, ros):
     assert abs(_replay(launch, ros)["angle"]) < 45.0

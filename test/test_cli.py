@@ -173,3 +173,35 @@ def test_bench_quick_writes_the_rows(tmp_path):
 def test_bench_bad_input(args, message):
     result = airdata(*args)
     assert result.returncode == 2 and message in result.stderr and "Traceback" not in result.stderr, result.stderr
+
+
+ALFA = ROOT.parent / "shared" / "data" / "alfa"
+
+
+@pytest.mark.skipif(not ALFA.is_dir(), reason="../shared/data/alfa is not beside this checkout")
+def test_real_flight_import_estimate_and_compare_with_ardupilot(tmp_path):
+    """The ALFA flight end to end with the real-sensor preset: never NaN, and the wind within
+    1.5 m/s RMS per axis of ArduPilot's own estimate after the first minute (measured 0.9 and
+    0.9 m/s on 2026-12-12); plots written."""
+    flight, est, out = tmp_path / "alfa.csv", tmp_path / "est.csv", tmp_path / "cmp.json"
+    assert airdata("import", "alfa", str(ALFA), "--out", str(flight)).returncode == 0
+    r = airdata("estimate", str(flight), "--config", "real", "--out", str(est))
+    assert r.returncode == 0 and "0 resets to the prior" in r.stdout, r.stderr
+    r = airdata("compare", str(est), "--reference", str(flight), "--json", str(out), "--plots", str(tmp_path / "p"))
+    assert r.returncode == 0, r.stderr
+    c = json.loads(out.read_text())
+    assert c["rms_diff"]["wind_n_mps"] < 1.5 and c["rms_diff"]["wind_e_mps"] < 1.5
+    assert abs(c["direction_diff_deg"]) < 45.0
+    assert sorted(p.name for p in (tmp_path / "p").iterdir()) == ["alpha.png", "wind_vs_reference.png"]
+    import csv as _csv
+    with open(est) as fh:
+        rows = list(_csv.DictReader(fh))
+    assert all(math.isfinite(float(row[c])) for row in rows[21:] for c in ("airspeed", "alpha_aero", "wind_n"))
+
+
+def test_compare_needs_a_reference(tmp_path, short_flight):
+    est = tmp_path / "e.csv"
+    assert airdata("estimate", str(short_flight), "--out", str(est)).returncode == 0
+    r = airdata("compare", str(est), "--reference", str(short_flight))
+    assert r.returncode == 2 and "missing required column(s): ref_wind_n ref_wind_e" in r.stderr
+    assert "Traceback" not in r.stderr

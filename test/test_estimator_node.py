@@ -59,7 +59,13 @@ def test_estimator_node_on_the_simulator(launch, ros):
     assert st.skipped_ticks >= missed  # every tick without an estimate is counted
     assert wind and wind[-1].twist.twist.linear.x == pytest.approx(last.wind.x, abs=2.0)
     names = {s.name for d in diag for s in d.status}
-    assert {"airdata: input imu", "airdata: input pitot", "airdata: estimator"} <= names
+    assert {"airdata: input imu", "airdata: input pitot", "airdata: estimator", "airdata: pitot"} <= names
+    # the outputs' statistics and flags (air_data.py): variances set, a healthy pitot, no stall
+    assert all(v > 0.0 for v in (last.airspeed_variance, last.alpha_aero_variance, last.beta_variance,
+                                 last.stall_margin_variance))
+    assert not any(m.pitot_fault for m in air) and not st.pitot_fault and st.pitot_status == "ok"
+    assert last.stall_margin < 0.0 and not last.stall_warning
+    assert np.reshape(last.wind_covariance, (3, 3)) == pytest.approx(np.reshape(last.wind_covariance, (3, 3)).T)
     assert all(s.level == DiagnosticStatus.OK for s in diag[-1].status if s.name.startswith("airdata: input")), \
         [(s.name, s.message) for s in diag[-1].status]
 

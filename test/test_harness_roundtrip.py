@@ -3,7 +3,6 @@ the package nodes started as `ros2 run` starts them, and post-shutdown checks th
 from __future__ import annotations
 
 import pathlib
-import signal
 import sys
 
 import pytest

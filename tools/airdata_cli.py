@@ -31,6 +31,8 @@ COMMANDS: dict[str, tuple[str, str]] = {
     "trim": ("uav_sim.cli_trim", "the wings-level or climbing trim of an airframe"),
     "estimate": ("airdata_estimator.cli_estimate", "run the MHE or the EKF over a flight log (CSV)"),
     "evaluate": ("airdata_estimator.cli_evaluate", "RMSE of an estimate against a simulated flight's truth"),
+    "compare": ("airdata_estimator.cli_compare", "an estimate's wind against a real flight's reference wind "
+                                                 "(e.g. ArduPilot's), with plots"),
     "bench": ("cmd_bench", "time and accuracy of every estimator mode (ipopt, fast, rti, ekf) on one flight"),
     "import": ("cmd_import", "convert another log format (alfa: mavros CSVs) to the canonical flight log"),
     "discrepancy": ("cmd_discrepancy", "where a simulator model and a flight log disagree, the missing effect, "
@@ -38,6 +40,8 @@ COMMANDS: dict[str, tuple[str, str]] = {
     "discrepancy-check": ("cmd_discrepancy_check", "how often discrepancy names the right hidden effect "
                                                    "(11 effects x seeds, null, pairs; an hour)"),
     "reproduce": ("cmd_reproduce", "the paper's results table over 5 seeds and 3 other winds (minutes)"),
+    "reproduce-realistic": ("cmd_reproduce_realistic",
+                            "realistic sensors: accuracy over 5 seeds, pitot faults, false alarms (about 15 minutes)"),
 }
 
 

@@ -16,7 +16,6 @@ import pathlib
 import random
 import signal
 import subprocess
-import sys
 import time
 
 from cmd_run import resolve_executable

@@ -1,4 +1,8 @@
-"""``airdata estimate``: run the MHE or the EKF over a canonical flight log."""
+"""``airdata estimate``: run the MHE or the EKF over a canonical flight log.
+
+The CSV has ``samples.COLUMNS`` (the estimate), then ``air_data.OUTPUT_COLUMNS`` (standard
+deviations of airspeed, alphas and beta; pitot_fault, beta_valid, stall_margin,
+stall_margin_std, stall_warning), then the solver's columns ``EXTRA``."""
 from __future__ import annotations
 
 import argparse
@@ -9,7 +13,8 @@ import time
 
 import numpy as np
 
-from .estimators import ESTIMATORS, make_estimator
+from .air_data import OUTPUT_COLUMNS, AirDataEstimator
+from .estimators import ESTIMATORS
 from .flightlog import FlightLogError, read_flight_log
 from .samples import COLUMNS
 from .settings import load_settings
@@ -22,7 +27,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--estimator", choices=sorted(ESTIMATORS), default="mhe")
     parser.add_argument("--window", type=int, help="MHE window L (intervals; default from the config)")
     parser.add_argument("--config", default="default",
-                        help="estimator settings: a preset (default, paper) or a YAML path")
+                        help="estimator settings: a preset (default, paper, real) or a YAML path")
     parser.add_argument("--out", required=True, help="estimate CSV to write")
 
 
@@ -33,25 +38,28 @@ def main(args: argparse.Namespace) -> int:
     out = pathlib.Path(args.out)
     if not out.parent.exists() or out.is_dir():
         raise FlightLogError(f"cannot write {out}: {'it is a directory' if out.is_dir() else 'no such folder'}")
-    samples, report = read_flight_log(args.flight, rate=settings.rate)
-    estimator = make_estimator(args.estimator, settings)
+    samples, report = read_flight_log(args.flight, rate=settings.rate,
+                                      gnss_latency=settings.gnss_velocity_latency)
+    estimator = AirDataEstimator(args.estimator, settings)
     tmp = out.with_name(out.name + ".partial")
     bar = None
     if sys.stderr.isatty():
         from tqdm import tqdm
         bar = tqdm(total=len(samples), unit="tick", desc=f"estimate {args.estimator}", file=sys.stderr)
     t0 = time.monotonic()
-    times, failures = [], 0
+    times, failures, fault_ticks = [], 0, 0
     try:
         with open(tmp, "w", newline="") as fh:
             writer = csv.writer(fh)
-            writer.writerow(COLUMNS + EXTRA)
+            writer.writerow(COLUMNS + OUTPUT_COLUMNS + EXTRA)
             for sample in samples:
-                e = estimator.step(sample)
+                air = estimator.step(sample)
+                e = air.estimate
+                fault_ticks += air.pitot_fault
                 if e.valid:
                     times.append(e.solver.solve_time)
                     failures += not e.solver.success
-                writer.writerow([f"{v:.10g}" for v in e.row()]
+                writer.writerow([f"{v:.10g}" for v in e.row() + air.row()]
                                 + [int(e.valid), int(e.solver.success), e.solver.iterations,
                                    f"{e.solver.solve_time * 1e3:.3f}"])
                 if bar:
@@ -66,5 +74,7 @@ def main(args: argparse.Namespace) -> int:
     ms = 1e3 * np.array(times) if times else np.array([np.nan])
     print(f"estimate: {args.estimator} (config {args.config}, L = {settings.window}) on {args.flight}: "
           f"{report.summary()}; {len(samples)} ticks -> {out}; solve time median {np.median(ms):.1f} ms, "
-          f"max {np.max(ms):.1f} ms; {failures} solver failures; {time.monotonic() - t0:.1f} s")
+          f"max {np.max(ms):.1f} ms; {failures} solver failures; pitot declared faulty in {fault_ticks} ticks "
+          f"({estimator.monitor.detections} detections); {estimator.resets} resets to the prior"
+          f"{f' (last: {estimator.reset_reason})' if estimator.resets else ''}; {time.monotonic() - t0:.1f} s")
     return 0

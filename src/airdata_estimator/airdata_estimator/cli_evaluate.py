@@ -3,11 +3,10 @@ trivial baselines and the paper's figures; JSON and PNG plots on request."""
 from __future__ import annotations
 
 import argparse
-import json
 import pathlib
 
 from .evaluation import airframe_reference, evaluate, format_table, read_estimate, read_truth
-from .flightlog import FlightLogError
+from .flightlog import FlightLogError, write_json
 
 
 def _airframe_file(name_or_path: str) -> pathlib.Path:
@@ -54,10 +53,7 @@ def main(args: argparse.Namespace) -> int:
         payload = ev.as_json()
         if args.compare:
             payload["compare"] = {label2: evs[label2].as_json()}
-        try:
-            pathlib.Path(args.json).write_text(json.dumps(payload, indent=2))
-        except OSError as exc:
-            raise FlightLogError(f"cannot write {args.json}: {exc.strerror}") from None
+        write_json(args.json, payload)
     if args.plots:
         from .plots import write_plots
         paths = write_plots(evs, pathlib.Path(args.plots))

@@ -11,6 +11,8 @@ State s = (x, p) (9): turbulent wind and parameters, as the MHE's. Per tick:
               Joseph-form covariance update; p projected onto its bounds (eq. 53).
 
 Standard deviations of p: the square roots of the diagonal of P.
+A sample without a pitot reading (``pitot`` NaN) is updated with the f_z row only (the pitot
+enters only the u^b row); its input is filled with the reading the estimate predicts.
 """
 from __future__ import annotations
 
@@ -21,7 +23,8 @@ import casadi as ca
 import numpy as np
 
 from . import model
-from .samples import Estimate, Sample, SolverInfo, input_vector, make_estimate, measurement_vector, with_known_lift
+from .samples import (Estimate, Sample, SolverInfo, fz_gate, input_vector, make_estimate, measurement_vector,
+                      model_sample)
 from .settings import Settings
 
 
@@ -52,7 +55,8 @@ class EKF:
         self.ticks = 0
 
     def step(self, sample: Sample) -> Estimate:
-        sample = with_known_lift(sample, self.s.lift_pitch_rate, self.s.p0[5])
+        sample, has_pitot = model_sample(sample, self.s, self.state[0:3], self.state[3:9])
+        rows = [0, 1] if has_pitot else [0]
         t0 = time.perf_counter()
         u = input_vector(sample)
         z = measurement_vector(sample, u)
@@ -64,9 +68,11 @@ class EKF:
             self.P = F @ self.P @ F.T + G @ self.Q @ G.T
         R = np.diag(self.s.R_maneuver if max(self._q_recent) >= self.s.q_threshold else self.s.R_normal)
         z_hat, H = (np.asarray(m) for m in self._measure(self.state, u))
+        R[0, 0] *= fz_gate(self.s, z[0] - z_hat.ravel()[0])  # Settings.fz_huber_k (1 when off)
+        H, R, z, z_hat = H[rows], R[np.ix_(rows, rows)], z[rows], z_hat.ravel()[rows]
         S = H @ self.P @ H.T + R
         K = np.linalg.solve(S.T, (self.P @ H.T).T).T
-        innovation = z - z_hat.ravel()
+        innovation = z - z_hat
         self.state = np.clip(self.state + K @ innovation, self.lo, self.hi)
         I_KH = np.eye(9) - K @ H
         self.P = I_KH @ self.P @ I_KH.T + K @ R @ K.T
@@ -74,6 +80,5 @@ class EKF:
         self.ticks += 1
         nis = float(innovation @ np.linalg.solve(S, innovation))
         info = SolverInfo("ekf", True, "ok", 1, time.perf_counter() - t0, nis)
-        p_std = np.sqrt(np.clip(np.diag(self.P)[3:], 0.0, None))
-        return make_estimate(sample.t, self.state[0:3], self.state[3:9], p_std, u, sample.fz,
+        return make_estimate(sample.t, self.state[0:3], self.state[3:9], self.P, u, sample.fz,
                              self.ticks > self.s.window, info)

@@ -24,10 +24,16 @@ the default, or ``profile:=mavros``; any ``<role>_topic``/``<role>_type`` given 
 | pitot | sensor_msgs/FluidPressure (differential pressure, Pa, converted with air_density) |
 | altitude | geometry_msgs/PointStamped (``point.z``) or std_msgs/Float64 (no header: stamped on arrival) |
 
-Outputs: ``airdata/air_data`` (AirData), ``airdata/aero_coefficients``,
-``airdata/status`` (EstimatorStatus), ``airdata/wind`` (geometry_msgs/
-TwistWithCovarianceStamped, ENU velocity of the air mass, as mavros' wind_estimation),
-``/diagnostics`` (1 Hz).
+The estimator is ``air_data.AirDataEstimator``: the MHE or EKF behind the pitot monitor,
+with the outputs' standard deviations, ``beta_valid`` and the stall margin. A pitot without
+messages for ``pitot_timeout`` seconds does not stop the estimator: its samples then go
+without the pitot (``pitot_fault``); a pitot that is only late is waited for.
+
+Outputs: ``airdata/air_data`` (AirData, with variances, validity flags, pitot_fault, stall
+margin), ``airdata/aero_coefficients``, ``airdata/status`` (EstimatorStatus, with the pitot
+monitor's state), ``airdata/wind`` (geometry_msgs/TwistWithCovarianceStamped, ENU velocity
+of the air mass, as mavros' wind_estimation), ``/diagnostics`` (1 Hz; an ``airdata: pitot``
+entry, ERROR while the pitot is judged faulty).
 """
 from __future__ import annotations
 
@@ -48,7 +54,8 @@ from std_msgs.msg import Float64
 
 from airdata_msgs.msg import AeroCoefficients, AirData, EstimatorStatus
 
-from .estimators import ESTIMATORS, make_estimator
+from .air_data import AirDataEstimator
+from .estimators import ESTIMATORS
 from .ros_inputs import (SampleAssembler, airspeed_from_differential_pressure, enu_to_ned, flu_to_frd,
                          ned_to_enu, quaternion_enu_flu_to_euler_ned_frd)
 from .samples import rotation_nb
@@ -93,6 +100,7 @@ class EstimatorNode(Node):
         p("window", 0)  # MHE window L; 0: the config's
         p("input_delay", 0.1)  # s: samples are formed this far behind the tick (sensor latency)
         p("max_age", 0.5)  # s: oldest input used by zero-order hold; older inputs are stale
+        p("pitot_timeout", 2.0)  # s without pitot messages before the estimator runs without the pitot
         p("air_density", 1.225)  # kg/m^3, converts the pitot's differential pressure
         p("frame_id", "map")  # ENU frame of the published wind
         p("status_period", 1.0)  # s between /diagnostics messages
@@ -117,12 +125,17 @@ class EstimatorNode(Node):
         settings = load_settings(g("config"), window=g("window") or None)
         self.settings = settings
         self.estimator_name = g("estimator")
-        self.estimator = make_estimator(self.estimator_name, settings)
+        self.estimator = AirDataEstimator(self.estimator_name, settings)
         self.period = settings.dt
         self.input_delay = float(g("input_delay"))
         self.rho = float(g("air_density"))
         self.frame_id = g("frame_id")
-        self.assembler = SampleAssembler(max_age=float(g("max_age")))
+        self.pitot_timeout = float(g("pitot_timeout"))
+        self.assembler = SampleAssembler(max_age=float(g("max_age")), gnss_latency=settings.gnss_velocity_latency,
+                                         pitot_timeout=self.pitot_timeout)
+        if self.input_delay < settings.gnss_velocity_latency:
+            raise ParameterError(f"parameter 'input_delay' ({self.input_delay} s) must be at least the config's "
+                                 f"gnss_velocity_latency ({settings.gnss_velocity_latency} s)")
         self._body_velocities: list = []  # (stamp, FLU velocity) awaiting an attitude (body_flu frame)
 
         qos = qos_profile_sensor_data
@@ -230,8 +243,11 @@ class EstimatorNode(Node):
         for b in self.assembler.buffers.values():  # the status counts since start-up
             self._carried["rejected"] += b.stats.rejected
             self._carried["dropped"] += b.stats.dropped
-        self.assembler = SampleAssembler(max_age=self.assembler.buffers["imu"].max_age)
-        self.estimator = make_estimator(self.estimator_name, self.settings)
+        self.assembler = SampleAssembler(max_age=self.assembler.buffers["imu"].max_age,
+                                         gnss_latency=self.settings.gnss_velocity_latency,
+                                         pitot_timeout=self.pitot_timeout)
+        self.counts["resets"] += self.estimator.resets  # the old estimator's own resets
+        self.estimator = AirDataEstimator(self.estimator_name, self.settings)
         self._last_sample_t = -math.inf
         self._last_estimate = None
         self.counts["resets"] += 1
@@ -275,8 +291,12 @@ class EstimatorNode(Node):
     def _solve(self, samples) -> None:
         try:
             for sample in samples:
-                est = self.estimator.step(sample)
+                resets = self.estimator.resets
+                air = self.estimator.step(sample)
+                est = air.estimate
                 self.counts["ticks"] += 1
+                if self.estimator.resets > resets:
+                    self.get_logger().warn(f"estimator reset to its prior: {self.estimator.reset_reason}")
                 if not est.solver.success:
                     self.counts["failures"] += 1
                 values = np.concatenate([[est.airspeed, est.alpha_aero, est.alpha_wind, est.beta], est.x, est.p])
@@ -285,36 +305,46 @@ class EstimatorNode(Node):
                     self._reset(f"non-finite estimate at t = {sample.t:.1f} s")
                     return
                 self._last_estimate = est
-                self._publish(est, sample)
+                self._publish(air)
         except Exception as exc:  # never let a bad tick kill the worker silently
             self.counts["failures"] += 1
             self.get_logger().error(f"estimator step failed at t = {samples[-1].t:.2f} s: {exc}")
         finally:
             self._busy.release()
 
-    def _publish(self, est, sample) -> None:
+    def _publish(self, out) -> None:
+        est = out.estimate
         stamp = _to_time(est.t)
-        P = getattr(self.estimator, "P_hat", None)
-        if P is None:
-            P = getattr(self.estimator, "P", np.diag(self.settings.P0))
-        var_s = np.clip(np.diag(P)[3:6], 0.0, None)
-        var_t = np.clip(np.diag(P)[0:3], 0.0, None)
+        P = est.cov
 
-        def cov_enu(var_ned):  # diagonal covariance, NED variances -> ENU (x, y swap)
-            return [float(v) for v in np.diag(np.abs(ned_to_enu(var_ned))).ravel()]
+        def cov_enu(cov_ned):  # 3x3 NED covariance -> ENU (x, y swapped), row-major
+            T = np.array([[0.0, 1.0, 0.0], [1.0, 0.0, 0.0], [0.0, 0.0, -1.0]])
+            return [float(v) for v in (T @ cov_ned @ T.T).ravel()]
 
         air = AirData()
         air.header.stamp, air.header.frame_id = stamp, self.frame_id
         air.airspeed, air.alpha_aero, air.alpha_wind, air.beta = est.airspeed, est.alpha_aero, est.alpha_wind, est.beta
-        air.airspeed_variance = air.alpha_aero_variance = air.alpha_wind_variance = air.beta_variance = -1.0
+        air.airspeed_variance = out.airspeed_std ** 2
+        air.alpha_aero_variance = out.alpha_aero_std ** 2
+        air.alpha_wind_variance = out.alpha_wind_std ** 2
+        air.beta_variance = out.beta_std ** 2
         for vec, value in ((air.wind, est.wind), (air.wind_steady, est.p[0:3]), (air.wind_turbulent, est.x)):
             vec.x, vec.y, vec.z = (float(v) for v in ned_to_enu(value))
-        air.wind_steady_covariance = cov_enu(var_s)
-        air.wind_turbulent_covariance = cov_enu(var_t)
-        air.wind_covariance = cov_enu(var_s + var_t)
-        excited = self._excitation() >= 0.5
+        air.wind_steady_covariance = cov_enu(P[3:6, 3:6])
+        air.wind_turbulent_covariance = cov_enu(P[0:3, 0:3])
+        air.wind_covariance = cov_enu(out.wind_cov)
         air.airspeed_valid = air.alpha_valid = air.wind_valid = bool(est.valid)
-        air.beta_valid = bool(est.valid and excited)  # lateral wind is observable only in turns
+        air.beta_valid = out.beta_valid  # falls where the lateral wind is not observable (air_data.py)
+        air.pitot_fault = out.pitot_fault
+        air.stall_margin, air.stall_margin_variance = out.stall_margin, out.stall_margin_std ** 2
+        air.stall_warning = out.stall_warning
+        if out.stall_warning:
+            self.get_logger().warn(f"stall warning: alpha {math.degrees(est.alpha_aero):.1f} deg, 2-sigma bound past "
+                                   f"the stall angle {math.degrees(self.settings.stall_alpha):.1f} deg",
+                                   throttle_duration_sec=5.0)
+        if out.pitot_fault:
+            self.get_logger().warn(f"pitot fault: {out.pitot_status}; airspeed from the aerodynamic model and GNSS",
+                                   throttle_duration_sec=5.0)
         self.pub_air.publish(air)
 
         coef = AeroCoefficients()
@@ -327,8 +357,9 @@ class EstimatorNode(Node):
         wind.header.stamp, wind.header.frame_id = stamp, self.frame_id
         wind.twist.twist.linear.x, wind.twist.twist.linear.y, wind.twist.twist.linear.z = (
             air.wind.x, air.wind.y, air.wind.z)
-        cov = np.full(36, 0.0)
-        cov[[0, 7, 14]] = np.abs(ned_to_enu(var_s + var_t))
+        cov = np.zeros((6, 6))
+        cov[0:3, 0:3] = np.reshape(air.wind_covariance, (3, 3))
+        cov = cov.ravel()
         cov[[21, 28, 35]] = -1.0  # angular part unused
         wind.twist.covariance = list(cov)
         self.pub_wind.publish(wind)
@@ -336,8 +367,9 @@ class EstimatorNode(Node):
         self.pub_status.publish(self._status(est, stamp))
 
     def _excitation(self) -> float:
-        ex = getattr(self.estimator, "excitation", None)
-        return float(ex()) if callable(ex) and len(getattr(self.estimator, "window", ())) > 1 else 0.0
+        core = self.estimator.core
+        ex = getattr(core, "excitation", None)
+        return float(ex()) if callable(ex) and len(getattr(core, "window", ())) > 1 else 0.0
 
     def _status(self, est, stamp) -> EstimatorStatus:
         st = EstimatorStatus()
@@ -358,7 +390,11 @@ class EstimatorNode(Node):
         st.rejected_inputs = self._carried["rejected"] + sum(b.stats.rejected for b in bufs)
         st.dropped_inputs = self._carried["dropped"] + sum(b.stats.dropped for b in bufs)
         st.solver_failures = self.counts["failures"]
-        st.resets = self.counts["resets"]
+        st.resets = self.counts["resets"] + self.estimator.resets
+        m = self.estimator.monitor
+        st.pitot_fault, st.pitot_status = bool(m.fault), m.status
+        st.pitot_consistency = float(m.statistic)
+        st.pitot_fault_detections = int(m.detections)
         return st
 
     def _publish_diagnostics(self) -> None:
@@ -394,6 +430,13 @@ class EstimatorNode(Node):
                         KeyValue(key="iterations", value=str(est.solver.iterations)),
                         KeyValue(key="excitation", value=f"{self._excitation():.2f}"),
                         *[KeyValue(key=k, value=str(v)) for k, v in self.counts.items()]]
+        arr.status.append(s)
+        m = self.estimator.monitor
+        s = DiagnosticStatus(name="airdata: pitot", hardware_id=self.cfg.get("pitot_topic", "pitot"))
+        s.level = DiagnosticStatus.ERROR if m.fault else DiagnosticStatus.OK
+        s.message = m.status
+        s.values = [KeyValue(key="consistency", value=f"{m.statistic:.3f}"),
+                    KeyValue(key="detections", value=str(m.detections))]
         arr.status.append(s)
         self.pub_diag.publish(arr)
 

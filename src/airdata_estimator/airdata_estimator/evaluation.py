@@ -4,6 +4,15 @@ Every figure stands beside the RMSE of doing nothing for the same quantity, comp
 the same log's sensor columns: sideslip = 0; airspeed = the pitot reading; alpha = pitch
 minus the GNSS flight-path angle (no wind); wind = 0. The paper's figures (seed V, Fig. 8-10)
 are shown for reference. The first ``skip`` seconds are left out, as the paper does.
+
+Where the estimate has standard deviations (air_data.OUTPUT_COLUMNS, the steady wind's),
+the coverage of the 2-sigma band is the share of evaluated ticks whose error is within
+2 standard deviations (about 95 % if the standard deviation is right). Sideslip is also
+scored on the ticks flagged ``beta_valid`` only, against the baseline on the same ticks.
+With a ``pitot_fault`` column and the log's ``true_pitot`` (what a healthy pitot would read),
+pitot faults are scored: a fault is visible from the first second in which the reading
+(mean over 1 s) is off the healthy reading by more than ``VISIBLE_MPS`` or missing; detection
+delay from then; alarms before it are false; the airspeed RMSE while the fault is visible.
 """
 from __future__ import annotations
 
@@ -14,6 +23,7 @@ import pathlib
 import numpy as np
 
 from .flightlog import FlightLogError, read_columns
+from .air_data import OUTPUT_COLUMNS
 from .samples import COLUMNS, rotation_nb
 
 TRUTH = ("t", "true_wind_n", "true_wind_e", "true_wind_d", "true_airspeed", "true_alpha", "true_beta",
@@ -21,11 +31,27 @@ TRUTH = ("t", "true_wind_n", "true_wind_e", "true_wind_d", "true_airspeed", "tru
 METRICS = ("alpha_aero_deg", "alpha_wind_deg", "beta_deg", "airspeed_mps", "wind_n_mps", "wind_e_mps", "wind_d_mps")
 PAPER_MHE = {"alpha_aero_deg": 0.25, "alpha_wind_deg": 0.93, "beta_deg": 1.06, "airspeed_mps": 0.08}
 PAPER_EKF = {"alpha_aero_deg": 1.16, "beta_deg": 9.34, "airspeed_mps": 0.18}
+COVERED = {"airspeed_mps": "airspeed_std", "alpha_aero_deg": "alpha_aero_std", "alpha_wind_deg": "alpha_wind_std",
+           "beta_deg": "beta_std", "wind_s_n_mps": "wind_s_n_std", "wind_s_e_mps": "wind_s_e_std",
+           "wind_s_d_mps": "wind_s_d_std"}
+VISIBLE_MPS = 1.0  # m/s: a pitot fault is visible once the reading is this far off the healthy one
 
 
 def read_estimate(path) -> dict[str, np.ndarray]:
+    """The estimate's columns; the outputs' columns (air_data.OUTPUT_COLUMNS) when present."""
     cols, _ = read_columns(path, COLUMNS)
+    try:
+        cols.update(read_columns(path, OUTPUT_COLUMNS)[0])
+    except FlightLogError:
+        pass  # an estimate written before the outputs existed
     return cols
+
+
+def _optional_truth(path, names) -> dict[str, np.ndarray]:
+    try:
+        return read_columns(path, names)[0]
+    except FlightLogError:
+        return {}
 
 
 def read_truth(path) -> dict[str, np.ndarray]:
@@ -33,6 +59,8 @@ def read_truth(path) -> dict[str, np.ndarray]:
         cols, _ = read_columns(path, TRUTH)
     except FlightLogError as exc:
         raise FlightLogError(f"{exc} (--truth needs a simulated flight log with its true_* columns)") from None
+    cols.update(_optional_truth(path, ("true_wind_s_n", "true_wind_s_e", "true_wind_s_d")))
+    cols.update(_optional_truth(path, ("true_pitot",)))
     return cols
 
 
@@ -49,10 +77,14 @@ class Evaluation:
     coefficients: dict[str, float]  # final estimates and references
     n_ticks: int
     series: dict[str, np.ndarray]  # aligned time series for plots
+    coverage: dict[str, float] = dataclasses.field(default_factory=dict)  # share within 2 sigma
+    beta_valid: dict[str, float] = dataclasses.field(default_factory=dict)
+    pitot_fault: dict[str, float | None] = dataclasses.field(default_factory=dict)
 
     def as_json(self) -> dict:
         return {"skip_s": self.skip_s, "rmse": self.rmse, "baselines": self.baselines,
-                "coefficients": self.coefficients, "ticks_evaluated": self.n_ticks}
+                "coefficients": self.coefficients, "ticks_evaluated": self.n_ticks,
+                "coverage_2sigma": self.coverage, "beta_valid": self.beta_valid, "pitot_fault": self.pitot_fault}
 
 
 def evaluate(est: dict[str, np.ndarray], truth: dict[str, np.ndarray], skip_s: float = 100.0,
@@ -69,7 +101,7 @@ def evaluate(est: dict[str, np.ndarray], truth: dict[str, np.ndarray], skip_s: f
         series = np.unwrap(truth[name]) if name == "yaw" else truth[name]
         return np.interp(t, t_tr, series)
 
-    tr = {name: at(name) for name in TRUTH if name != "t"}
+    tr = {name: at(name) for name in truth if name != "t"}
     keep = t >= skip_s - 1e-9
     deg = math.degrees(1.0)
     err = {
@@ -98,12 +130,56 @@ def evaluate(est: dict[str, np.ndarray], truth: dict[str, np.ndarray], skip_s: f
                     "gamma_final": float(est["gamma"][-1])}
     if reference:
         coefficients.update(reference)
+    coverage: dict[str, float] = {}
+    if "true_wind_s_n" in tr:
+        for axis in "ned":
+            err[f"wind_s_{axis}_mps"] = est[f"wind_s_{axis}"] - tr[f"true_wind_s_{axis}"]
+    valid = keep
+    for k, std_name in COVERED.items():
+        if std_name in est and k in err:
+            scale = deg if k.endswith("_deg") else 1.0
+            e, sd = err[k][valid], est[std_name][valid] * scale
+            ok = np.isfinite(e) & np.isfinite(sd)
+            coverage[k] = float(np.mean(np.abs(e[ok]) <= 2.0 * sd[ok])) if ok.any() else float("nan")
+    beta_valid: dict[str, float] = {}
+    if "beta_valid" in est:
+        flag = keep & (est["beta_valid"] > 0.5)
+        beta_valid = {"share_valid": float(flag.sum() / max(keep.sum(), 1)),
+                      "rmse_valid_deg": _rmse(err["beta_deg"][flag]), "baseline_valid_deg": _rmse(base["beta_deg"][flag])}
+    if "true_pitot" in tr:
+        ur = tr["true_airspeed"] * np.cos(tr["true_alpha"]) * np.cos(tr["true_beta"])
+        healthy = keep & (np.abs(tr["pitot"] - tr["true_pitot"]) < VISIBLE_MPS)
+        if healthy.any():
+            coefficients["gamma_effective_truth"] = float(np.median(ur[healthy] / tr["true_pitot"][healthy]))
+    pitot_fault = _pitot_fault_scores(t, est, tr, err) if ("pitot_fault" in est and "true_pitot" in tr) else {}
     # wind error in body axes (Fig. 7)
     wind_err = np.column_stack([err["wind_n_mps"], err["wind_e_mps"], err["wind_d_mps"]])
     body_err = np.array([rotation_nb(r, p, y) @ e for r, p, y, e in zip(tr["roll"], tr["pitch"], tr["yaw"], wind_err)])
     series = {"t": t, **{f"err_{k}": v for k, v in err.items()}, "wind_err_body": body_err.reshape(-1, 3),
               **{k: est[k] for k in ("kcl0", "kclalpha", "gamma", "kcl0_std", "kclalpha_std", "gamma_std")}}
-    return Evaluation(skip_s, rmse, baselines, coefficients, int(keep.sum()), series)
+    return Evaluation(skip_s, rmse, baselines, coefficients, int(keep.sum()), series, coverage, beta_valid,
+                      pitot_fault)
+
+
+def _pitot_fault_scores(t, est, tr, err) -> dict[str, float | None]:
+    """When a pitot fault became visible, when it was detected, false alarms, airspeed RMSE during it."""
+    dev = np.abs(tr["pitot"] - tr["true_pitot"])
+    n = max(1, int(round(1.0 / np.median(np.diff(t))))) if t.size > 1 else 1
+    mean_dev = np.convolve(np.nan_to_num(dev, nan=np.inf), np.ones(n) / n, mode="full")[:dev.size]  # last second
+    visible = (mean_dev > VISIBLE_MPS) | ~np.isfinite(tr["pitot"])
+    flagged = est["pitot_fault"] > 0.5
+    t_visible = float(t[np.argmax(visible)]) if visible.any() else None
+    after = t >= (t_visible if t_visible is not None else np.inf)
+    detected = flagged & after
+    t_detect = float(t[np.argmax(detected)]) if detected.any() else None
+    false_ticks = flagged & ~after
+    starts = np.flatnonzero(np.diff(np.concatenate([[0], false_ticks.astype(int)])) == 1)
+    return {"visible_from_s": t_visible, "detected_at_s": t_detect,
+            "delay_s": None if t_detect is None or t_visible is None else t_detect - t_visible,
+            "false_alarms": int(starts.size), "false_alarm_ticks": int(false_ticks.sum()),
+            "airspeed_rmse_during_fault_mps": _rmse(err["airspeed_mps"][after]) if after.any() else None,
+            "airspeed_rmse_raw_pitot_during_fault_mps": _rmse((tr["pitot"] - tr["true_airspeed"])[after]) if after.any()
+            else None}
 
 
 def format_table(ev: Evaluation, label: str = "estimate") -> str:
@@ -122,11 +198,31 @@ def format_table(ev: Evaluation, label: str = "estimate") -> str:
     baseline_text = ("baselines: sideslip = 0; airspeed = pitot reading; alpha = pitch - GNSS flight-path "
                      "angle; wind = 0")
     lines.append(baseline_text)
+    if ev.coverage:
+        lines.append("coverage of the 2-sigma band (share of ticks within 2 std; ~0.95 if the std is right): "
+                     + ", ".join(f"{k} {v:.2f}" for k, v in ev.coverage.items()))
+    if ev.beta_valid:
+        b = ev.beta_valid
+        verdict = "beats" if b["rmse_valid_deg"] < b["baseline_valid_deg"] else "LOSES to"
+        lines.append(f"beta_valid on {100 * b['share_valid']:.0f} % of the ticks; there beta RMSE "
+                     f"{b['rmse_valid_deg']:.3f} deg against the baseline's {b['baseline_valid_deg']:.3f} ({verdict} doing nothing)")
+    if ev.pitot_fault:
+        f = ev.pitot_fault
+        if f["visible_from_s"] is None:
+            lines.append(f"pitot: no fault visible; {f['false_alarms']} false alarm(s) ({f['false_alarm_ticks']} ticks)")
+        else:
+            det = "NOT detected" if f["detected_at_s"] is None else \
+                f"detected at {f['detected_at_s']:.1f} s ({f['delay_s']:.1f} s after)"
+            lines.append(f"pitot fault visible from {f['visible_from_s']:.1f} s, {det}; airspeed RMSE from then "
+                         f"{f['airspeed_rmse_during_fault_mps']:.3f} m/s (raw pitot "
+                         f"{f['airspeed_rmse_raw_pitot_during_fault_mps']:.3f}); {f['false_alarms']} false alarm(s) before")
     c = ev.coefficients
     if "kclalpha_reference" in c:
         lines.append(f"K*C_L0 final {c['kcl0_final']:.5f} (airframe {c['kcl0_reference']:.5f}); "
                      f"K*C_Lalpha final {c['kclalpha_final']:.4f} (airframe {c['kclalpha_reference']:.4f}); "
-                     f"gamma final {c['gamma_final']:.4f}")
+                     f"gamma final {c['gamma_final']:.4f}"
+                     + (f" (effective truth u_r / healthy reading {c['gamma_effective_truth']:.4f})"
+                        if "gamma_effective_truth" in c else ""))
     return "\n".join(lines)
 
 

@@ -2,11 +2,19 @@
 
 Only the required columns are read; truth columns (``true_*``) and unknown columns are
 ignored by construction. Rows whose required values are missing, NaN or Inf are skipped
-and counted, as are rows whose time does not increase. A log at another rate than the
+and counted, as are rows whose time does not increase; the one exception is the pitot, whose
+empty or NaN value means "no pitot sample" (a dropout): the row is kept, its ``pitot`` is NaN
+and the estimators run without it there (counted as ``pitot_missing``). A log at another rate than the
 estimator's (20 Hz, 50 Hz, irregular) is resampled onto the estimator's grid by linear
 interpolation (yaw unwrapped first), never extrapolated: grid points beyond the first
 and last row, or inside a gap of more than ``max_gap`` seconds between rows, are left out
 (and counted).
+
+``gnss_latency`` (s; ``Settings.gnss_velocity_latency``): a GNSS receiver reports the
+velocity it measured this long ago (ArduPilot's GPS_DELAY_MS, PX4's EKF2_GPS_DELAY). The
+velocity columns are then read ``gnss_latency`` later than the other columns, so that every
+sample pairs quantities of the same instant; the last ``gnss_latency`` seconds of the log,
+which have no such velocity yet, are left out.
 """
 from __future__ import annotations
 
@@ -33,6 +41,7 @@ class LogReport:
     skipped_time: int  # rows whose t did not increase
     resampled: bool
     grid_dropped: int  # estimator grid points left out (gaps)
+    pitot_missing: int = 0  # estimator ticks without a pitot reading
 
     def summary(self) -> str:
         parts = [f"{self.rows} rows"]
@@ -44,6 +53,8 @@ class LogReport:
             parts.append("resampled to the estimator rate")
         if self.grid_dropped:
             parts.append(f"{self.grid_dropped} ticks left out inside gaps")
+        if self.pitot_missing:
+            parts.append(f"{self.pitot_missing} ticks without a pitot reading")
         return ", ".join(parts)
 
 
@@ -79,9 +90,11 @@ def read_columns(path: pathlib.Path | str, required=REQUIRED) -> tuple[dict[str,
     return {name: arr[:, k] for k, name in enumerate(required)}, arr.shape[0]
 
 
-def read_flight_log(path: pathlib.Path | str, rate: float = 10.0, max_gap: float = 0.5) -> tuple[list[Sample], LogReport]:
+def read_flight_log(path: pathlib.Path | str, rate: float = 10.0, max_gap: float = 0.5,
+                    gnss_latency: float = 0.0) -> tuple[list[Sample], LogReport]:
     cols, n_rows = read_columns(path)
-    good = np.all([np.isfinite(cols[c]) for c in REQUIRED], axis=0) if n_rows else np.zeros(0, bool)
+    good = np.all([np.isfinite(cols[c]) for c in REQUIRED if c != "pitot"], axis=0) if n_rows else np.zeros(0, bool)
+    good &= ~np.isinf(cols["pitot"])
     skipped_bad = int(n_rows - good.sum())
     cols = {k: v[good] for k, v in cols.items()}
     t = cols["t"]
@@ -95,6 +108,12 @@ def read_flight_log(path: pathlib.Path | str, rate: float = 10.0, max_gap: float
     skipped_time = int((~keep).sum())
     cols = {k: v[keep] for k, v in cols.items()}
     t = cols["t"]
+    if gnss_latency > 0.0 and t.size:
+        aligned = t + gnss_latency <= t[-1] + 1e-9
+        for name in ("vn", "ve", "vd"):
+            cols[name] = np.interp(t + gnss_latency, t, cols[name])
+        cols = {k: v[aligned] for k, v in cols.items()}
+        t = cols["t"]
     if t.size < 2:
         raise FlightLogError(f"{path}: fewer than two usable rows ({n_rows} rows, {skipped_bad} with bad values)")
     period = 1.0 / rate
@@ -125,7 +144,8 @@ def read_flight_log(path: pathlib.Path | str, rate: float = 10.0, max_gap: float
                float(values["pitot"][i]), float(values["h"][i]))
         for i in range(len(values["t"]))
     ]
-    return samples, LogReport(n_rows, skipped_bad, skipped_time, not on_grid, grid_dropped)
+    missing = sum(not math.isfinite(s.pitot) for s in samples)
+    return samples, LogReport(n_rows, skipped_bad, skipped_time, not on_grid, grid_dropped, missing)
 
 
 def write_columns(path: pathlib.Path | str, cols: dict[str, np.ndarray]) -> int:
@@ -149,3 +169,12 @@ def write_columns(path: pathlib.Path | str, cols: dict[str, np.ndarray]) -> int:
         tmp.unlink(missing_ok=True)
         raise FlightLogError(f"cannot write {path}: {exc.strerror}") from None
     return data.shape[0]
+
+
+def write_json(path: pathlib.Path | str, data) -> None:
+    """Write ``data`` as indented JSON; an unwritable path is a FlightLogError naming it."""
+    import json
+    try:
+        pathlib.Path(path).write_text(json.dumps(data, indent=2))
+    except OSError as exc:
+        raise FlightLogError(f"cannot write {path}: {exc.strerror}") from None

@@ -9,6 +9,13 @@ Standard deviations of p: the square roots of the diagonal of the arrival covari
 P_hat of the current window (the UKF's, eq. 46).
 
 Until L + 1 samples have arrived, ``step`` returns the prior (x0, p0) with ``valid`` False.
+
+A sample without a pitot reading (``pitot`` NaN: no sample, or declared faulty by the
+pitot monitor) is filled with the reading the current estimate predicts and its input-noise
+variance set to ``NO_INFORMATION`` (m/s)^2, in the NLP and in the arrival update: that
+sample's u^b row (eq. 24) is then met by the input noise at no cost and says nothing about
+the wind; the wind and airspeed follow from the f_z row (eq. 1 with the lift coefficients
+learnt while the pitot was healthy), GNSS and the turbulence model.
 """
 from __future__ import annotations
 
@@ -20,11 +27,13 @@ import numpy as np
 
 from . import model
 from .mhe_nlp import make_window_nlp, parameters
-from .samples import Estimate, Sample, SolverInfo, input_vector, make_estimate, measurement_vector, with_known_lift
+from .samples import (Estimate, Sample, SolverInfo, fz_gate, input_vector, make_estimate, measurement_vector,
+                      model_sample, rotation_nb)
 from .settings import Settings
 from .ukf import unscented_update
 
 NX, NP, NU, NE, NZ = model.NX, model.NP, model.NU, model.NETA_U, model.NZ
+NO_INFORMATION = 1.0e6  # (m/s)^2: the input-noise variance of a missing pitot reading
 
 
 class MHE:
@@ -44,6 +53,9 @@ class MHE:
         self.P_hat = np.diag(settings.P0).astype(float)
         self._prev_w: np.ndarray | None = None  # previous solution
         self._prev_first: tuple | None = None  # (x, p, u_tilde, ...) of the previous window start
+        self._last = (self.x_hat.copy(), self.p_hat.copy())  # newest estimate (x, p)
+        self._turb_mean: float | None = None  # mean body-x turbulence (turbulence_mean_tau)
+        self._ur_mean = 0.0
         self.failures = 0
 
     def _build_ukf_functions(self):
@@ -82,8 +94,8 @@ class MHE:
         aug_cov = np.zeros((24, 24))
         aug_cov[:9, :9] = self.P_hat
         aug_cov[9:18, 9:18] = np.diag(s.Q)
-        aug_cov[18:20, 18:20] = np.diag(R)
-        aug_cov[20:24, 20:24] = np.diag(s.W[3:])
+        aug_cov[18:20, 18:20] = np.diag(R * self.window[0][5])
+        aug_cov[20:24, 20:24] = np.diag(self.window[0][4])
         w6 = s.w6(p_prev[0:3])
 
         def transform(points):  # eq. 35-37 for all sigma points at once
@@ -95,23 +107,66 @@ class MHE:
         self.x_hat, self.p_hat = mean[:3], mean[3:]
         self.P_hat = res.P_upd
 
+    def _correct_from_turbulence_mean(self) -> None:
+        """Settings.turbulence_mean_tau: turbulence has zero mean, so a lasting mean of the
+        estimated turbulence along body x (the pitot's axis) is a pitot-scale error the window
+        cannot see: within a window gamma u_r^m trades freely with the body-x gust, and the
+        arrival covariance of gamma shrinks long before gamma is right. Each tick a fraction
+        a = dt / tau of that mean (first order over tau) moves out of the turbulence's arrival
+        mean into gamma: gamma += a m_x / u_r^m-bar, x -= a m_x e_x (body x in NED).
+        (The same for the vertical gust and K*C_L0, which trade the same way, was tried and
+        left out: alpha_aero better on realistic seeds 1-2, worse on 3-7: config/real.yaml.)"""
+        tau = self.s.turbulence_mean_tau
+        if tau <= 0.0 or self._turb_mean is None:
+            return
+        a = self.dt / tau
+        u0 = self.window[0][0]
+        ex = rotation_nb(u0[4], u0[5], u0[6])[0]  # body x in NED
+        step = a * self._turb_mean
+        p = self.p_hat.copy()
+        p[5] += step / max(self._ur_mean, 1.0)
+        self.p_hat = np.clip(p, self.s.p_min, self.s.p_max)
+        self.x_hat = self.x_hat - step * ex
+        self._turb_mean -= step
+
+    def _track_turbulence(self, x_k: np.ndarray, u_tilde: np.ndarray, pitot_used: bool) -> None:
+        """The first-order mean over turbulence_mean_tau of the body-x turbulence."""
+        tau = self.s.turbulence_mean_tau
+        if tau <= 0.0 or not pitot_used:
+            return
+        now = float(rotation_nb(u_tilde[4], u_tilde[5], u_tilde[6])[0] @ x_k)
+        a = self.dt / tau
+        if self._turb_mean is None:
+            self._turb_mean, self._ur_mean = 0.0, float(u_tilde[3])
+        self._turb_mean += a * (now - self._turb_mean)
+        self._ur_mean += a * (float(u_tilde[3]) - self._ur_mean)
+
     def step(self, sample: Sample) -> Estimate:
-        sample = with_known_lift(sample, self.s.lift_pitch_rate, self.s.p0[5])
+        sample, has_pitot = model_sample(sample, self.s, *self._last)
+        wu = np.array(self.s.W[3:], float)
+        if not has_pitot:
+            wu[3] = NO_INFORMATION
         u_tilde = input_vector(sample)
         z = measurement_vector(sample, u_tilde)
-        self.window.append((u_tilde, z, sample.t, sample.q))
+        gate = np.ones(NZ)  # factors on this sample's measurement variances
+        if self.s.fz_huber_k > 0.0:
+            x_last, p_last = self._last
+            gate[0] = fz_gate(self.s, z[0] - float(np.asarray(model.FUNCTIONS["h"](x_last, u_tilde, p_last))[0, 0]))
+        self.window.append((u_tilde, z, sample.t, sample.q, wu, gate))
         if len(self.window) < self.L + 1:
             info = SolverInfo(self.nlp.name, True, "filling window", 0, 0.0, float("nan"))
-            return make_estimate(sample.t, self.x_hat, self.p_hat, np.sqrt(np.diag(self.P_hat))[3:], u_tilde,
-                                 sample.fz, False, info)
+            return make_estimate(sample.t, self.x_hat, self.p_hat, self.P_hat, u_tilde, sample.fz, False, info)
         R = self._R()
         if self._prev_first is not None:
             self._update_arrival(R)
+            self._correct_from_turbulence_mean()
         U = np.column_stack([item[0] for item in self.window])
         Z = np.column_stack([item[1] for item in self.window])
         P_inv = np.linalg.inv(self.P_hat)
         P_inv = 0.5 * (P_inv + P_inv.T)
-        par = parameters(U, Z, self.x_hat, self.p_hat, P_inv, 1.0 / R,
+        R_inv = (1.0 / R)[:, None] / np.column_stack([item[5] for item in self.window])
+        Wu_inv = 1.0 / np.column_stack([item[4] for item in self.window])
+        par = parameters(U, Z, self.x_hat, self.p_hat, P_inv, R_inv, Wu_inv,
                          self.s.arrival_weight_at(self.excitation()), self.s.w6(self.p_hat[0:3]))
         w0 = self.nlp.initial_guess(self.x_hat, self.p_hat) if self._prev_w is None else self.nlp.shift(self._prev_w)
         t0 = time.perf_counter()
@@ -125,7 +180,8 @@ class MHE:
         x_first, p_first = self.nlp.first(w_opt)
         self._prev_first = (x_first, p_first, self.window[0][0])
         x_k, eu_k, p = self.nlp.last(w_opt)
+        self._last = (x_k, p)
+        self._track_turbulence(x_k, u_tilde, wu[3] < NO_INFORMATION)
         u_k = np.concatenate([u_tilde[0:4] - eu_k, u_tilde[4:]])
         info = SolverInfo(self.nlp.name, ok, status, iterations, elapsed, cost)
-        p_std = np.sqrt(np.clip(np.diag(self.P_hat)[3:], 0.0, None))
-        return make_estimate(sample.t, x_k, p, p_std, u_k, sample.fz, True, info)
+        return make_estimate(sample.t, x_k, p, self.P_hat, u_k, sample.fz, True, info)

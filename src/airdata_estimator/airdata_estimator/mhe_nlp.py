@@ -42,7 +42,8 @@ def _parameters(L: int):
         "x_hat": ca.SX.sym("x_hat", NX),  # arrival mean
         "p_hat": ca.SX.sym("p_hat", NP),
         "P_inv": ca.SX.sym("P_inv", NX + NP, NX + NP),  # inverse arrival covariance
-        "R_inv": ca.SX.sym("R_inv", NZ),  # inverse measurement variances (eq. 57/58)
+        "R_inv": ca.SX.sym("R_inv", NZ, L + 1),  # inverse measurement variances per sample (eq. 57/58)
+        "Wu_inv": ca.SX.sym("Wu_inv", NE, L + 1),  # inverse input-noise variances per sample (eq. 59)
         "c": ca.SX.sym("c"),  # arrival weight
         "w6": ca.SX.sym("w6"),  # wind speed 6 m above ground (turbulence intensity), m/s
     }
@@ -50,13 +51,16 @@ def _parameters(L: int):
     return sym, vec
 
 
-def parameters(U, Z, x_hat, p_hat, P_inv, R_inv, c, w6) -> np.ndarray:
-    """The numeric NLP parameter vector, in the order of ``_parameters``."""
+def parameters(U, Z, x_hat, p_hat, P_inv, R_inv, Wu_inv, c, w6) -> np.ndarray:
+    """The numeric NLP parameter vector, in the order of ``_parameters``. ``R_inv`` (NZ, L + 1)
+    and ``Wu_inv`` (NE, L + 1) are per-sample weights (a sample without a pitot reading gets a
+    near-zero weight on the pitot's input noise, so that reading carries no information)."""
     return np.concatenate([np.asarray(U).ravel(order="F"), np.asarray(Z).ravel(order="F"), x_hat, p_hat,
-                           np.asarray(P_inv).ravel(order="F"), R_inv, [c, w6]])
+                           np.asarray(P_inv).ravel(order="F"), np.asarray(R_inv).ravel(order="F"),
+                           np.asarray(Wu_inv).ravel(order="F"), [c, w6]])
 
 
-def _least_squares(P, X, PS, EU, EV, W):
+def _least_squares(P, X, PS, EU, EV, W_process):
     """The cost of eq. 25 as (arrival term, residual vector r, weights w_r): the cost is
     arrival + sum(w_r * r^2). ``PS`` is p at each sample (the same symbol L + 1 times when
     p is one variable); the per-sample rows are (z_j - h (2), eta_u,j (4), eta_vt,j (3))."""
@@ -64,10 +68,10 @@ def _least_squares(P, X, PS, EU, EV, W):
     for j in range(len(X)):
         u = model.corrected_input(P["U"][:, j], EU[j])
         res += [P["Z"][:, j] - model.measurement(X[j], u, PS[j]), EU[j]]
-        weights += [P["R_inv"], ca.DM(1.0 / W[3:])]
+        weights += [P["R_inv"][:, j], P["Wu_inv"][:, j]]
         if j < len(EV):
             res.append(EV[j])
-            weights.append(ca.DM(1.0 / W[:3]))
+            weights.append(ca.DM(1.0 / W_process))
     e0 = ca.vertcat(X[0] - P["x_hat"], PS[0] - P["p_hat"])
     arrival = P["c"] * ca.mtimes([e0.T, P["P_inv"], e0])
     return arrival, ca.vertcat(*res), ca.vertcat(*weights)
@@ -192,7 +196,7 @@ class CollocationNLP(_WindowNLP):
         for j in range(L):
             TH.append(lay.take(f"th{j}", NX * d))
             EV.append(lay.take(f"ev{j}", NX))
-        arrival, res, wres = _least_squares(P, X, [p] * (L + 1), EU, EV, np.array(s.W))
+        arrival, res, wres = _least_squares(P, X, [p] * (L + 1), EU, EV, np.array(s.W[:3]))
         J = arrival + ca.sum1(wres * res ** 2)
         g = []
         for j in range(L):
@@ -245,7 +249,7 @@ class EliminatedNLP(_WindowNLP):
         EU.append(lay.take(f"eu{L}", NE))  # ... carried into the last stage's state
         nx.append(NX + NP + NE)
         nu.append(0)
-        arrival, r, wr = _least_squares(P, X, PS, EU, EV, np.array(s.W))
+        arrival, r, wr = _least_squares(P, X, PS, EU, EV, np.array(s.W[:3]))
         g = []
         for j in range(L):
             u = model.corrected_input(P["U"][:, j], EU[j])

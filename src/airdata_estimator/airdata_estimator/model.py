@@ -34,6 +34,7 @@ import casadi as ca
 
 NX, NP, NU, NETA_U, NZ = 3, 6, 8, 4, 2
 H_MIN, H_MAX = 3.048, 304.8  # m
+ALPHA_AERO_MAX = 0.5  # rad: eq. 1 is inverted only inside the linear lift range (outputs)
 
 
 def rotation_nb(roll, pitch, yaw):
@@ -117,11 +118,15 @@ def outputs(x, u, p, fz):
     model (eq. 1 inverted at the measured f_z and the estimated airspeed), sideslip (eq. 3).
 
     Eq. 1 cannot be inverted while K*C_Lalpha is (near) zero, as at the paper's initial
-    guess (eq. 54): alpha_aero then falls back to alpha_wind."""
+    guess (eq. 54), and its inverse means nothing outside the linear lift range: alpha_aero
+    falls back to alpha_wind when K*C_Lalpha <= 1e-4 or the inverse is beyond
+    ALPHA_AERO_MAX (0.5 rad, ~29 deg; e.g. on a real log before K*C_Lalpha is learnt, where
+    a K*C_Lalpha of 0.001 turned f_z noise into alpha of thousands of degrees)."""
     vr = relative_velocity(x, u, p)
     Va = ca.norm_2(vr)
     alpha_wind = ca.atan2(vr[2], vr[0])
-    alpha_aero = ca.if_else(p[4] > 1e-4, (-fz / Va ** 2 - p[3]) / ca.fmax(p[4], 1e-4), alpha_wind)
+    inverse = (-fz / Va ** 2 - p[3]) / ca.fmax(p[4], 1e-4)
+    alpha_aero = ca.if_else(ca.logic_and(p[4] > 1e-4, ca.fabs(inverse) <= ALPHA_AERO_MAX), inverse, alpha_wind)
     beta = ca.asin(vr[1] / Va)
     return ca.vertcat(Va, alpha_aero, alpha_wind, beta)
 

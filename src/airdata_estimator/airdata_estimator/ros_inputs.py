@@ -136,7 +136,10 @@ class InputBuffer:
 class SampleAssembler:
     """Buffers per role; ``sample(t)`` forms the estimator's sample, or says what is missing."""
 
-    def __init__(self, max_age: float = 0.5):
+    def __init__(self, max_age: float = 0.5, gnss_latency: float = 0.0, pitot_timeout: float = 2.0):
+        self.gnss_latency = gnss_latency  # s: the GNSS velocity of time t arrives stamped t + latency
+        self.pitot_timeout = pitot_timeout  # s without pitot messages before the pitot counts as gone
+        self._first_t: float | None = None  # the first sample time asked for
         self.buffers = {
             "imu": InputBuffer(2, max_age=max_age),  # (f_z FRD, q FRD)
             "attitude": InputBuffer(3, angles=(0, 1, 2), max_age=max_age),  # roll, pitch, yaw (NED/FRD)
@@ -146,14 +149,27 @@ class SampleAssembler:
         }
 
     def sample(self, t: float) -> tuple[Sample | None, list[str]]:
+        """The sample at ``t`` and the roles without a usable input. Any role missing: no sample,
+        except the pitot once it has sent nothing for ``pitot_timeout`` seconds (a dropout, or
+        never a message since the first sample time asked for): the sample is then formed with
+        ``pitot`` NaN and the estimators run without it. (A pitot that is only late or has a
+        short gap, as under load, is waited for like the other roles.)"""
+        if self._first_t is None:
+            self._first_t = t
         values, missing = {}, []
         for role, buf in self.buffers.items():
-            v = buf.at(t)
+            v = buf.at(t + self.gnss_latency if role == "gnss_velocity" else t)
             if v is None:
                 missing.append(role)
             values[role] = v
-        if missing:
+        if [m for m in missing if m != "pitot"]:
             return None, missing
+        if "pitot" in missing:
+            last = self.buffers["pitot"].stats.last_stamp
+            since = last if math.isfinite(last) else self._first_t
+            if t - since < self.pitot_timeout:
+                return None, missing
         imu, att, vel = values["imu"], values["attitude"], values["gnss_velocity"]
-        return Sample(t, float(imu[0]), float(imu[1]), tuple(vel), tuple(att), float(values["pitot"][0]),
-                      float(values["altitude"][0])), []
+        pitot = math.nan if values["pitot"] is None else float(values["pitot"][0])
+        return Sample(t, float(imu[0]), float(imu[1]), tuple(vel), tuple(att), pitot,
+                      float(values["altitude"][0])), missing

@@ -38,6 +38,46 @@ def rotation_nb(roll: float, pitch: float, yaw: float) -> np.ndarray:
     ])
 
 
+def fz_gate(s, residual: float) -> float:
+    """Settings.fz_huber_k: the factor on a sample's f_z variance. A residual r = f_z - h_fz
+    (predicted from the newest estimate when the sample enters the window) beyond k sigma
+    (sigma^2 = R_normal[0]) gets the Huber weight k sigma / |r|: its variance is multiplied
+    by |r| / (k sigma), so vibration and manoeuvre spikes pull linearly, not quadratically.
+    1 inside the band and when off (k = 0)."""
+    limit = s.fz_huber_k * s.R_normal[0] ** 0.5
+    r = abs(residual)
+    return r / limit if limit > 0.0 and r > limit else 1.0
+
+
+def model_sample(s: Sample, settings, x, p) -> tuple[Sample, bool]:
+    """The sample as the estimation model takes it (both estimators call this first) and
+    whether it has a pitot reading: the AHRS attitude turned from the IMU's axes to the
+    airframe's (``imu_pitch_offset``); a missing pitot (NaN) filled with the reading the
+    estimate (x, p) predicts (the estimators give it no weight); the known pitch-rate lift
+    moved to the measurement side (``lift_pitch_rate``)."""
+    s = with_imu_pitch_offset(s, settings.imu_pitch_offset)
+    has_pitot = math.isfinite(s.pitot)
+    if not has_pitot:
+        s = dataclasses.replace(s, pitot=predicted_pitot(s, x, p))
+    return with_known_lift(s, settings.lift_pitch_rate, settings.p0[5]), has_pitot
+
+
+def with_imu_pitch_offset(s: Sample, offset: float) -> Sample:
+    """Settings.imu_pitch_offset (rad, the IMU's x axis above the airframe's reference axis,
+    from which alpha counts): the attitude of the airframe, R_n^b(airframe) = R_n^b(IMU)
+    rotated by -offset about body y (exact at any bank). The specific force is left in the
+    IMU's axes: its f_z differs from the airframe's by f_x sin(offset) (< 0.1 m/s^2 for
+    offsets of a few degrees at cruise, where |f_x| < 1 m/s^2), which the f_z noise covers."""
+    if offset == 0.0:
+        return s
+    from scipy.spatial.transform import Rotation
+
+    roll, pitch, yaw = s.euler
+    body = Rotation.from_euler("ZYX", [yaw, pitch, roll]) * Rotation.from_euler("Y", -offset)
+    yaw, pitch, roll = body.as_euler("ZYX")
+    return dataclasses.replace(s, euler=(float(roll), float(pitch), float(yaw)))
+
+
 def with_known_lift(s: Sample, k_q: float, gamma: float) -> Sample:
     """The sample with a known pitch-rate lift moved to the measurement side (Settings.
     lift_pitch_rate): f_z + k_q Va q, so that eq. 1's lift model sees only the part it
@@ -52,6 +92,14 @@ def input_vector(s: Sample) -> np.ndarray:
     """u-tilde (8): v^b (GNSS velocity in body axes), u_r^m, roll, pitch, yaw, h (eq. 15)."""
     vb = rotation_nb(*s.euler) @ np.asarray(s.v_ned, dtype=float)
     return np.array([vb[0], vb[1], vb[2], s.pitot, s.euler[0], s.euler[1], s.euler[2], s.h])
+
+
+def predicted_pitot(sample: Sample, x: np.ndarray, p: np.ndarray) -> float:
+    """The pitot reading u_r^m the estimate (x, p) predicts at ``sample`` (eq. 24 row 2 solved
+    for u_r^m), m/s; for samples without a reading."""
+    R = rotation_nb(*sample.euler)
+    ur = (R @ (np.asarray(sample.v_ned, float) - np.asarray(p[0:3], float) - np.asarray(x, float)))[0]
+    return float(ur / max(p[5], 1e-3))
 
 
 def measurement_vector(s: Sample, u_tilde: np.ndarray) -> np.ndarray:
@@ -80,13 +128,18 @@ class Estimate:
     t: float
     x: np.ndarray  # turbulent wind, NED (3)
     p: np.ndarray  # (u_s, v_s, w_s, K C_L0, K C_Lalpha, gamma)
-    p_std: np.ndarray  # (6) standard deviations of p
+    cov: np.ndarray  # (9, 9) covariance of (x, p): the MHE's arrival covariance, the EKF's P
     airspeed: float
     alpha_aero: float
     alpha_wind: float
     beta: float
     valid: bool  # False until the estimator has a full window / converged start
     solver: SolverInfo
+
+    @property
+    def p_std(self) -> np.ndarray:
+        """(6) standard deviations of p."""
+        return np.sqrt(np.clip(np.diag(self.cov)[3:], 0.0, None))
 
     @property
     def wind(self) -> np.ndarray:
@@ -98,8 +151,8 @@ class Estimate:
         return [float(v) for v in values]
 
 
-def make_estimate(t: float, x, p, p_std, u: np.ndarray, fz: float, valid: bool, solver: SolverInfo) -> Estimate:
+def make_estimate(t: float, x, p, cov, u: np.ndarray, fz: float, valid: bool, solver: SolverInfo) -> Estimate:
     """The outputs at one sample from the state, parameters and the (corrected) input."""
     Va, alpha_aero, alpha_wind, beta = (float(v) for v in np.asarray(FUNCTIONS["outputs"](x, u, p, fz)).ravel())
-    return Estimate(t, np.asarray(x, float).ravel(), np.asarray(p, float).ravel(), np.asarray(p_std, float).ravel(),
+    return Estimate(t, np.asarray(x, float).ravel(), np.asarray(p, float).ravel(), np.array(cov, float),
                     Va, alpha_aero, alpha_wind, beta, valid, solver)

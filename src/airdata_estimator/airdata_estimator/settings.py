@@ -66,18 +66,74 @@ class Settings:
     # f_z = -K Va_bar^2 (C_L0 + C_Lalpha alpha) - k_q Va q with k_q = K C_Lq c / 2
     # (dimensionless), e.g. as ``airdata discrepancy --model estimator`` finds it. 0: eq. 1 as printed.
     lift_pitch_rate: float = 0.0
+    # GNSS velocity latency, s: the receiver reports the velocity of this long ago (a datasheet
+    # or autopilot parameter: ArduPilot GPS_DELAY_MS, PX4 EKF2_GPS_DELAY). The flight-log
+    # reader and the node pair each sample with the velocity reported this much later.
+    gnss_velocity_latency: float = 0.0
+    # Divergence (air_data.py): the normalised squared residual of the newest sample, smoothed
+    # over a window, above divergence_threshold for divergence_time (s) resets the estimator
+    # to its prior. 0: off.
+    divergence_threshold: float = 100.0
+    divergence_time: float = 5.0
+    # Robust f_z (ours; samples.fz_gate): residuals beyond fz_huber_k standard deviations of f_z
+    # are weighted as by a Huber loss (0: off, plain least squares as the paper).
+    fz_huber_k: float = 0.0
+    # Zero-mean turbulence (ours; mhe.MHE._correct_from_turbulence_mean), s: a lasting mean of
+    # the turbulence estimate along body x is moved into gamma with this time constant.
+    # 0: off (the paper's estimator).
+    turbulence_mean_tau: float = 0.0
+    # Outputs (air_data.py). The stall angle of the stall margin, rad: the default is the X8's
+    # stall blending angle alpha0 = 0.267 rad (pyfly, ../shared/notes/x8-parameters.md).
+    stall_alpha: float = 0.267
+    # AHRS error standard deviations (roll and pitch, yaw), rad: not in the estimation model
+    # (eq. 15 takes the attitude as exact); added to the outputs' standard deviations.
+    attitude_std: tuple[float, ...] = (0.0, 0.0)
+    beta_valid_std: float = 0.0349  # rad (2 deg): beta_valid falls above this standard deviation
+    # Pitot monitor (pitot_monitor.py): e = Va_pitot / Va_lift - 1 smoothed over tau (s), minus its
+    # long-term mean (over bias_tau, s): above the threshold for fault_time (s) declares a fault,
+    # below half of it for clear_time (s) clears it.
+    # The monitor arms pitot_monitor_start (s) after the first valid estimate: the lift
+    # coefficients it checks against must have been learnt first (their covariance alone is
+    # too confident to tell when: the paper's Q lets them move very little).
+    pitot_monitor_start: float = 120.0
+    pitot_fault_threshold: float = 0.15
+    pitot_fault_tau: float = 2.0
+    pitot_bias_tau: float = 60.0
+    pitot_fault_time: float = 1.0
+    pitot_clear_time: float = 10.0
+    # IMU-to-airframe pitch offset, rad (samples.with_imu_pitch_offset): how far the IMU's x
+    # axis points above the airframe's reference axis (a configured mounting angle; not
+    # estimated: in the model it is the same as a constant alpha offset, which K*C_L0 absorbs).
+    imu_pitch_offset: float = 0.0
     max_iter: int = 100  # NLP iterations per tick (ipopt, fast)
     tol: float = 1e-8  # NLP tolerance (ipopt, fast)
 
     def __post_init__(self) -> None:
         lengths = {"x0": 3, "p0": 6, "P0": 9, "Q": 9, "R_normal": 2, "R_maneuver": 2, "W": 7,
-                   "p_min": 6, "p_max": 6}
+                   "p_min": 6, "p_max": 6, "attitude_std": 2}
         for name, n in lengths.items():
             if len(getattr(self, name)) != n:
                 raise SettingsError(f"'{name}' must have {n} values, not {len(getattr(self, name))}")
         for name in ("P0", "Q", "R_normal", "R_maneuver", "W"):
             if any(not v > 0.0 for v in getattr(self, name)):
                 raise SettingsError(f"'{name}' must be positive")
+        if any(not v >= 0.0 for v in self.attitude_std):
+            raise SettingsError("'attitude_std' must be non-negative")
+        for name in ("beta_valid_std", "pitot_fault_threshold", "pitot_fault_tau", "pitot_bias_tau", "pitot_clear_time"):
+            if not getattr(self, name) > 0.0:
+                raise SettingsError(f"'{name}' must be positive")
+        if not (self.divergence_threshold >= 0.0 and self.divergence_time > 0.0):
+            raise SettingsError("'divergence_threshold' must be non-negative (0: off), 'divergence_time' positive")
+        if not self.fz_huber_k >= 0.0:
+            raise SettingsError("'fz_huber_k' must be non-negative (0: off)")
+        if not self.turbulence_mean_tau >= 0.0:
+            raise SettingsError("'turbulence_mean_tau' must be non-negative (0: off)")
+        if not abs(self.imu_pitch_offset) <= 0.35:
+            raise SettingsError("'imu_pitch_offset' must be within +-0.35 rad (20 deg)")
+        if not 0.0 <= self.gnss_velocity_latency <= 1.0:
+            raise SettingsError("'gnss_velocity_latency' must be in [0, 1] s")
+        if not (self.pitot_fault_time >= 0.0 and self.pitot_monitor_start >= 0.0):
+            raise SettingsError("'pitot_fault_time' and 'pitot_monitor_start' must be non-negative")
         if self.window < 1 or self.collocation_degree < 1:
             raise SettingsError("'window' and 'collocation_degree' must be at least 1")
         if self.turbulence_w6 != "auto":

@@ -7,7 +7,7 @@ import pytest
 from airdata_estimator.flightlog import REQUIRED, FlightLogError, read_flight_log
 
 
-def _write(path, t, extra_cols=(), bad_rows=()):
+def _write(path, t, extra_cols=(), bad_rows=(), bad_column="fz"):
     cols = list(REQUIRED) + list(extra_cols)
     lines = [",".join(cols)]
     for i, ti in enumerate(t):
@@ -15,7 +15,7 @@ def _write(path, t, extra_cols=(), bad_rows=()):
         vals.update(t=ti, fz=-9.81, vn=18.0, pitot=18.0 + 0.1 * ti, h=100.0, yaw=(0.5 * ti + math.pi) % (2 * math.pi) - math.pi)
         row = [repr(float(vals[c])) for c in cols]
         if i in bad_rows:
-            row[cols.index("pitot")] = bad_rows[i]
+            row[cols.index(bad_column)] = bad_rows[i]
         lines.append(",".join(row))
     path.write_text("\n".join(lines) + "\n")
 
@@ -35,8 +35,21 @@ def test_truth_and_unknown_columns_are_ignored_and_bad_rows_counted(tmp_path):
     assert report.rows == 50 and report.skipped_bad == 4
     # the gaps left by the bad rows are 0.2 s: resampled (linearly), not extrapolated
     assert report.resampled and samples[0].t == 0.0 and samples[-1].t == pytest.approx(4.9)
-    assert all(math.isfinite(s.pitot) for s in samples)
+    assert all(math.isfinite(s.pitot) and math.isfinite(s.fz) for s in samples)
     assert samples[3].pitot == pytest.approx(18.0 + 0.1 * 0.3)
+
+
+def test_a_missing_pitot_reading_keeps_its_row(tmp_path):
+    """An empty or NaN pitot is a dropout (no sample): the row stays, its pitot is NaN and
+    counted; an infinite pitot is a bad value (row skipped)."""
+    path = tmp_path / "f.csv"
+    t = np.arange(50) * 0.1
+    _write(path, t, bad_rows={3: "nan", 4: "", 5: "nan", 7: "inf"}, bad_column="pitot")
+    samples, report = read_flight_log(path)
+    assert report.skipped_bad == 1 and report.pitot_missing == 3
+    assert "3 ticks without a pitot reading" in report.summary()
+    assert [i for i, s in enumerate(samples) if not math.isfinite(s.pitot)] == [3, 4, 5]
+    assert samples[2].pitot == pytest.approx(18.0 + 0.1 * 0.2) and samples[7].pitot == pytest.approx(18.07)
 
 
 @pytest.mark.parametrize("rate_in", [20.0, 50.0])

@@ -61,7 +61,8 @@ def test_frames_on_hand_made_topics(tmp_path, enu_flu_euler_deg, ned_frd_rpy_deg
     rpy[2] = (rpy[2] + 180.0) % 360.0 - 180.0
     np.testing.assert_allclose(rpy, ned_frd_rpy_deg, atol=1e-9)
     assert list(cols["engine_failure"]) == [0.0] * 8 + [1.0] * 3
-    assert cols["ref_wind_n"] == pytest.approx([2.0] * 11) and cols["ref_wind_e"] == pytest.approx([1.0] * 11)
+    # the 2018 mavros' wind twist (1, 2) points where the wind comes from: the air moves the other way
+    assert cols["ref_wind_n"] == pytest.approx([-2.0] * 11) and cols["ref_wind_e"] == pytest.approx([-1.0] * 11)
 
 
 def test_missing_topic_is_named(tmp_path):

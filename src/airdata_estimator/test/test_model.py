@@ -69,3 +69,12 @@ def test_alpha_aero_falls_back_while_lift_slope_is_zero():
     x, p, u = np.zeros(3), np.array([0, 0, 0, 0.01, 0.0, 1.0]), _u()
     _, a_aero, a_wind, _ = np.asarray(F["outputs"](x, u, p, -9.81)).ravel()
     assert a_aero == a_wind and math.isfinite(a_aero)
+
+
+@pytest.mark.parametrize("kcla", [0.0, 0.001])
+def test_alpha_aero_falls_back_outside_the_linear_lift_range(kcla):
+    """Eq. 1 inverted with an unlearnt K*C_Lalpha would give alpha of hundreds of degrees:
+    alpha_aero is then alpha_wind (model.ALPHA_AERO_MAX)."""
+    x, p, u = np.zeros(3), np.array([0, 0, 0, 0.01, kcla, 1.0]), _u()
+    Va, a_aero, a_wind, beta = np.asarray(F["outputs"](x, u, p, -9.81)).ravel()
+    assert a_aero == a_wind

@@ -61,3 +61,29 @@ def test_sample_needs_every_role():
     sample, missing = a.sample(0.05)
     assert missing == [] and sample.fz == pytest.approx(-9.8) and sample.h == 100.0
     assert sample.euler == pytest.approx((0.0, 0.05, 1.0)) and sample.v_ned == pytest.approx((10.0, 5.0, 0.0))
+
+
+def test_a_pitot_gone_for_the_timeout_forms_samples_without_it():
+    """A late pitot is waited for (no sample); one silent for pitot_timeout (s) is gone: the
+    sample is formed with pitot NaN."""
+    a = SampleAssembler(pitot_timeout=2.0)
+    for k in range(40):
+        t = 0.1 * k
+        a.buffers["imu"].add(t, (-9.8, 0.0))
+        a.buffers["attitude"].add(t, (0.0, 0.0, 0.0))
+        a.buffers["gnss_velocity"].add(t, (18.0, 0.0, 0.0))
+        a.buffers["altitude"].add(t, (100.0,))
+        if k <= 5:
+            a.buffers["pitot"].add(t, (18.0,))
+    sample, missing = a.sample(1.5)  # pitot last at 0.5 s: stale, but not gone
+    assert sample is None and missing == ["pitot"]
+    sample, missing = a.sample(2.6)  # 2.1 s without a pitot message: gone
+    assert missing == ["pitot"] and math.isnan(sample.pitot) and sample.h == 100.0
+    b = SampleAssembler(pitot_timeout=2.0)  # never a pitot message
+    for k in range(40):
+        t = 0.1 * k
+        for role, v in (("imu", (-9.8, 0.0)), ("attitude", (0.0, 0.0, 0.0)), ("gnss_velocity", (18.0, 0.0, 0.0)),
+                        ("altitude", (100.0,))):
+            b.buffers[role].add(t, v)
+    assert b.sample(1.0)[0] is None and b.sample(2.5)[0] is None  # 1.5 s since the first sample time
+    assert math.isnan(b.sample(3.1)[0].pitot)

@@ -40,3 +40,9 @@ bool wind_valid
 # True while the pitot reading is judged inconsistent (blocked, drifting or missing);
 # airspeed then comes from the aerodynamic model.
 bool pitot_fault
+
+# Stall margin: alpha_aero minus the configured stall angle (estimator setting stall_alpha),
+# rad; negative below the stall angle. stall_warning: alpha_aero + 2 sigma is past it.
+float64 stall_margin
+float64 stall_margin_variance        # rad^2
+bool stall_warning

@@ -22,3 +22,8 @@ uint64 rejected_inputs              # input messages rejected (NaN/Inf, out of o
 uint64 dropped_inputs               # input messages dropped (buffer overflow)
 uint64 solver_failures              # solves that returned a failure
 uint64 resets                       # resets to the prior (divergence detected)
+
+bool pitot_fault                    # the pitot monitor withholds the pitot from the estimator
+string pitot_status                 # its word: ok, no data, inconsistent with the lift (+-N %)
+float64 pitot_consistency           # smoothed Va_pitot / Va_lift - 1 (NaN while not checkable)
+uint64 pitot_fault_detections       # faults declared since start-up

@@ -1,6 +1,5 @@
 """The paper mission, closed loop, with 6 m/s wind from 90 deg and W6 = 6 m/s turbulence."""
 import csv
-import math
 
 import numpy as np
 import pytest

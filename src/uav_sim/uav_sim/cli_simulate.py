@@ -10,7 +10,7 @@ from .airframe import load_airframe
 from .effects import CATALOGUE, EffectError, apply_effects, parse_effect
 from .flightlog import check_writable, write_flight_log
 from .scenarios import SCENARIOS, get_scenario
-from .sensors import SensorConfig
+from .sensors import FAULT_KINDS, SENSOR_PRESETS, SensorError, parse_fault, parse_sensor_override, sensor_config
 from .simulator import SimConfig, Simulator, SimulationError, WindConfig
 
 
@@ -42,6 +42,15 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="wind speed 6 m above ground driving the turbulence, m/s (default: --wind-speed)")
     parser.add_argument("--pitot-scale", type=_number("pitot scale", 0.0, strict=True), default=None,
                         help="true pitot scale gamma: reading = u_r / gamma (default: the airframe's, 1)")
+    parser.add_argument("--sensors", default="paper", choices=sorted(SENSOR_PRESETS),
+                        help="sensor preset: paper (the seed's near-perfect sensors, default) or realistic "
+                             "(sensors.py and README: pitot scale 1.15 and offset, GNSS noise and latency, vibration, "
+                             "AHRS errors)")
+    parser.add_argument("--sensor", action="append", default=[], metavar="NAME=VALUE",
+                        help="override one value of the sensor preset (repeatable), e.g. pitot_noise=0.2")
+    parser.add_argument("--fault", action="append", default=[], metavar="KIND@T",
+                        help=f"a sensor fault from T seconds on (repeatable): {', '.join(FAULT_KINDS)}; "
+                             "the log does not reveal it")
     parser.add_argument("--hidden-effect", action="append", default=[], metavar="NAME=VALUE",
                         help="fly with a catalogue effect added to the truth (repeatable; effects.py and README: "
                              f"{', '.join(CATALOGUE)}); the log does not reveal it")
@@ -57,8 +66,14 @@ def main(args: argparse.Namespace) -> int:
     duration = scenario.duration if args.duration is None else args.duration
     check_writable(args.out)
     w6 = args.wind_speed if args.w6 is None else args.w6
+    overrides = dict(parse_sensor_override(text) for text in args.sensor)
+    if len(overrides) < len(args.sensor):
+        raise SensorError("--sensor: each setting may be given once")
+    if args.pitot_scale is not None:
+        overrides["pitot_scale"] = args.pitot_scale
+    faults = tuple(parse_fault(text) for text in args.fault)
     config = SimConfig(wind=WindConfig(args.wind_speed, args.wind_from, w6),
-                       sensors=SensorConfig(pitot_scale=args.pitot_scale), seed=args.seed)
+                       sensors=sensor_config(args.sensors, overrides), seed=args.seed, faults=faults)
     sim = Simulator(airframe, scenario, config)
     t0 = time.monotonic()
     n = int(round(duration * config.rate))
@@ -74,6 +89,8 @@ def main(args: argparse.Namespace) -> int:
     rows = write_flight_log(args.out, samples)
     print(f"simulate: {airframe.name}, scenario {scenario.name}, {duration:g} s, seed {args.seed}, "
           f"wind {args.wind_speed:g} m/s from {args.wind_from:g} deg, W6 {w6:g} m/s"
+          f", sensors {args.sensors}{' (with overrides)' if overrides else ''}"
+          f"{''.join(f', fault {f.kind}@{f.t:g}' for f in faults)}"
           f"{f', {len(hidden)} hidden effect(s)' if hidden else ''}: "
           f"{rows} rows -> {args.out} ({time.monotonic() - t0:.1f} s)")
     return 0

@@ -8,7 +8,9 @@ Required columns (what an estimator may read):
 Optional inputs: elevator aileron rudder throttle (rad, rad, rad, 0..1).
 Truth (never read by an estimator): true_wind_n true_wind_e true_wind_d (total wind, NED,
 m/s), true_wind_s_n true_wind_s_e true_wind_s_d (steady part), true_airspeed (m/s),
-true_alpha true_beta (rad); and, for plots, true_pn true_pe true_pd (position, NED, m).
+true_alpha true_beta (rad); true_pitot (m/s: what a healthy pitot would read, noise-free: the
+reference for pitot faults); and, for plots, true_pn true_pe true_pd (position, NED, m).
+A pitot without a sample (pitot_dropout) is written as nan.
 Readers ignore unknown columns.
 """
 from __future__ import annotations
@@ -22,7 +24,7 @@ from .simulator import Sample
 REQUIRED = ("t", "fx", "fy", "fz", "p", "q", "r", "vn", "ve", "vd", "roll", "pitch", "yaw", "pitot", "h")
 INPUTS = ("elevator", "aileron", "rudder", "throttle")
 TRUTH = ("true_wind_n", "true_wind_e", "true_wind_d", "true_wind_s_n", "true_wind_s_e", "true_wind_s_d",
-         "true_airspeed", "true_alpha", "true_beta", "true_pn", "true_pe", "true_pd")
+         "true_airspeed", "true_alpha", "true_beta", "true_pitot", "true_pn", "true_pe", "true_pd")
 COLUMNS = REQUIRED + INPUTS + TRUTH
 
 
@@ -34,7 +36,7 @@ def sample_row(s: Sample) -> list[float]:
     r, d = s.reading, s.deflections
     return [s.t, *r.accel, *r.gyro, *r.gnss_velocity, *r.attitude, r.pitot, r.altitude,
             d.elevator, d.aileron, d.rudder, d.throttle,
-            *s.wind, *s.wind_steady, s.airspeed, s.alpha, s.beta, *s.position]
+            *s.wind, *s.wind_steady, s.airspeed, s.alpha, s.beta, r.pitot_healthy, *s.position]
 
 
 def write_flight_log(path: pathlib.Path | str, samples: Iterable[Sample]) -> int:

@@ -38,7 +38,7 @@ from airdata_msgs.msg import AeroCoefficients, AirData
 from .airframe import load_airframe
 from .ros_frames import euler_ned_frd_to_quaternion_enu_flu, frd_to_flu, ned_to_enu
 from .scenarios import get_scenario
-from .sensors import SensorConfig
+from .sensors import sensor_config
 from .simulator import SimConfig, Simulator, WindConfig
 
 
@@ -64,7 +64,8 @@ class SimNode(Node):
         p("rate", 10.0)  # Hz, sensor sampling (and publishing) rate in simulation time
         p("real_time_factor", 1.0)  # simulation seconds per wall second
         p("duration", -1.0)  # s of simulation; < 0: the scenario's (700 s for paper)
-        p("pitot_scale", 1.0)  # true pitot scale gamma: reading = u_r / gamma
+        p("sensors", "paper")  # sensor preset (sensors.py): paper or realistic
+        p("pitot_scale", 0.0)  # true pitot scale gamma: reading = u_r / gamma; <= 0: the preset's (paper: 1)
         p("air_density", -1.0)  # kg/m^3 for the pitot's differential pressure; < 0: the airframe's
         p("shutdown_at_end", False)  # exit when the duration is reached (else idle)
         g = lambda name: self.get_parameter(name).value  # noqa: E731
@@ -74,7 +75,8 @@ class SimNode(Node):
         w6 = g("w6") if g("w6") >= 0.0 else g("wind_speed")
         rate = float(g("rate"))
         config = SimConfig(wind=WindConfig(g("wind_speed"), g("wind_from_deg"), w6),
-                           sensors=SensorConfig(pitot_scale=g("pitot_scale")), seed=g("seed"), rate=rate)
+                           sensors=sensor_config(g("sensors"), {"pitot_scale": g("pitot_scale")} if g("pitot_scale") > 0 else {}),
+                           seed=g("seed"), rate=rate)
         self.sim = Simulator(self.airframe, scenario, config)
         self.duration = scenario.duration if g("duration") < 0.0 else g("duration")
         self.rho = g("air_density") if g("air_density") > 0.0 else self.airframe.environment.rho
@@ -138,11 +140,12 @@ class SimNode(Node):
         _set_vector(vel.twist.linear, ned_to_enu(r.gnss_velocity))
         self.pub_vel.publish(vel)
 
-        pit = FluidPressure()
-        pit.header.stamp, pit.header.frame_id = stamp, "base_link"
-        pit.fluid_pressure = 0.5 * self.rho * r.pitot * abs(r.pitot)
-        pit.variance = (self.rho * abs(r.pitot) * cfg.pitot_noise) ** 2
-        self.pub_pitot.publish(pit)
+        if math.isfinite(r.pitot):  # no message while the pitot has no sample (pitot_dropout)
+            pit = FluidPressure()
+            pit.header.stamp, pit.header.frame_id = stamp, "base_link"
+            pit.fluid_pressure = 0.5 * self.rho * r.pitot * abs(r.pitot)
+            pit.variance = (self.rho * abs(r.pitot) * cfg.pitot_noise) ** 2
+            self.pub_pitot.publish(pit)
 
         alt = PointStamped()
         alt.header.stamp, alt.header.frame_id = stamp, "map"

@@ -21,7 +21,7 @@ from .autopilot import Autopilot, Command, Tuning, mix_controls, saturate
 from .dynamics import InertiaTerms, airflow_of_state, derivatives, gravity_direction, rk4_step
 from .rotations import R_nb, quaternion_to_euler
 from .scenarios import Scenario
-from .sensors import Reading, SensorConfig, read_sensors
+from .sensors import Fault, Reading, SensorConfig, Sensors
 from .trim import compute_trim, trim_state
 from .wind import DrydenTurbulence, steady_wind_ned
 
@@ -45,6 +45,7 @@ class SimConfig:
     dt: float = 0.01  # s, integration step
     rate: float = 10.0  # Hz, sensor sampling
     tuning: Tuning = Tuning()
+    faults: tuple[Fault, ...] = ()  # sensor faults (sensors.py)
 
     def __post_init__(self) -> None:
         if not 0.0 < self.dt <= 0.01:
@@ -85,6 +86,9 @@ class Simulator:
         self.turbulence = DrydenTurbulence(config.wind.w6, np.random.default_rng(turb_seq))
         self.wind_steady = steady_wind_ned(config.wind.speed, config.wind.from_deg)
         self.pitot_scale = config.sensors.pitot_scale or airframe.pitot_scale
+        self.sensors = Sensors(config.sensors, self.sensor_rng, airframe.sensor_errors, self.pitot_scale, config.faults)
+        # GNSS velocity latency: the airframe's installation delay plus the receiver's
+        self.gnss_delay = airframe.sensor_errors.gnss_velocity_delay + config.sensors.gnss_velocity_latency
         self.t = 0.0
         self.steps_per_sample = int(round(1.0 / (config.rate * config.dt)))
         self.turbulence.start_stationary(self.airspeed_command, scenario.start_altitude)
@@ -95,7 +99,7 @@ class Simulator:
         self._record_velocity()
 
     def _record_velocity(self) -> None:
-        delay = self.af.sensor_errors.gnss_velocity_delay
+        delay = self.gnss_delay
         if delay <= 0.0:
             return
         self._v_history.append((self.t, R_nb(self.x[6:10]) @ self.x[3:6]))
@@ -105,7 +109,7 @@ class Simulator:
     def _gnss_velocity(self, v_ned: np.ndarray) -> np.ndarray:
         """The velocity a receiver lagging by the delay reports (linear interpolation in the
         integration-step history; before the history covers the delay, the oldest value)."""
-        delay = self.af.sensor_errors.gnss_velocity_delay
+        delay = self.gnss_delay
         if delay <= 0.0:
             return v_ned
         t_want = self.t - delay
@@ -162,9 +166,8 @@ class Simulator:
         specific_force = np.array([fm.fx, fm.fy, fm.fz]) / m - g * np.array(gravity_direction(x))
         v_ned = R_nb(x[6:10]) @ x[3:6]
         euler = np.array(quaternion_to_euler(x[6:10]))
-        reading = read_sensors(self.config.sensors, self.sensor_rng, specific_force, x[10:13],
-                               self._gnss_velocity(v_ned), flow.ur, euler, -x[2], self.pitot_scale,
-                               self.af.sensor_errors)
+        reading = self.sensors.read(self.t, specific_force, x[10:13], self._gnss_velocity(v_ned), flow.ur,
+                                    euler, -x[2])
         return Sample(
             t=self.t, reading=reading, deflections=self.deflections,
             command=self.scenario.command(self.t, self.airspeed_command),

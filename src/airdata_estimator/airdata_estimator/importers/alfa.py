@@ -10,7 +10,15 @@ autopilot's fused vertical velocity: the raw GNSS message has none); ``pitot`` =
 measured airspeed of ``mavros-nav_info-airspeed``; ``h`` = ``mavros-global_position-
 rel_alt``. Extra columns: ``engine_failure`` (1 while ``failure_status-engines`` says the
 engine is off, else 0) and ``ref_wind_n ref_wind_e`` (ArduPilot's own wind estimate,
-``mavros-wind_estimation``, ENU velocity of the air mass -> NED; no estimator reads them).
+``mavros-wind_estimation``, as the velocity of the air mass in NED; no estimator reads them).
+
+ArduPilot's wind in this log points where the wind comes FROM, not where the air goes
+(:func:`ardupilot_air_velocity_enu`): mavros' wind plugin as first merged (mavlink/mavros
+PR #1014, April 2018, with a "TODO: check math's") published speed * (sin d, cos d) with d
+the WIND message's direction, which is "the direction the wind is coming from"; PR #1432
+(May 2020) added the missing 180 deg. This flight was logged on 2018-07-18, in between.
+The data agree: negated, ArduPilot's wind and ours (`--config real`) differ by 0.9 m/s RMS
+per axis after 60 s; as logged, by 3.5 m/s north (about 165 deg apart).
 
 Time: every topic on the receive clock ``%time`` (ns); t = 0 at the first ``%time`` of
 ``mavros-imu-data_raw``. The 10 Hz grid keeps only instants inside every required topic's
@@ -28,6 +36,12 @@ from ..ros_inputs import R_ENU_NED, R_FLU_FRD
 from . import ImportError_, Imported
 
 DESCRIPTION = "ALFA dataset folder of mavros CSVs (rostopic echo -p)"
+
+
+def ardupilot_air_velocity_enu(x, y):
+    """The air mass's velocity (east, north) from this log's ``wind_estimation`` twist
+    (x, y): the 2018 mavros published the direction the wind comes from (module docstring)."""
+    return -np.asarray(x, float), -np.asarray(y, float)
 RATE = 10.0  # Hz
 MAX_GAP = 1.0  # s
 TOPICS = {  # role -> file-name suffix
@@ -163,8 +177,9 @@ def read(folder) -> Imported:
         t_w, w = _read(wind, ("field.twist.linear.x", "field.twist.linear.y"))
         t_w = (t_w - t0_ns) * 1e-9
         inside = _covered(t_w, grid)
-        wg = _interp(t_w, w, grid)
-        cols["ref_wind_n"] = np.where(inside, wg[:, 1], np.nan)  # ENU y = north
-        cols["ref_wind_e"] = np.where(inside, wg[:, 0], np.nan)
-        notes.append("ArduPilot's wind estimate in ref_wind_n ref_wind_e (NED, velocity of the air)")
+        east, north = ardupilot_air_velocity_enu(*_interp(t_w, w, grid).T)
+        cols["ref_wind_n"] = np.where(inside, north, np.nan)
+        cols["ref_wind_e"] = np.where(inside, east, np.nan)
+        notes.append("ArduPilot's wind estimate in ref_wind_n ref_wind_e (NED, velocity of the air; the 2018 "
+                     "mavros published where the wind comes from: negated)")
     return Imported(cols, notes)

@@ -1,0 +1,199 @@
+"""Air data as users consume it: the estimator wrapped with a pitot monitor, and each output
+with a standard deviation, a validity flag and the stall margin.
+
+``AirDataEstimator.step(sample) -> AirData`` per tick:
+
+1. the :class:`~airdata_estimator.pitot_monitor.PitotMonitor` checks the new pitot reading
+   against the previous tick's estimate (never the future); a reading it declares faulty
+   (or a missing one) is withheld from the estimator, which then runs on f_z, GNSS and its
+   turbulence model (mhe.py, ekf.py: "a sample without a pitot reading");
+2. the estimator (MHE or EKF) steps;
+3. the standard deviations are propagated to first order from the estimate's covariance of
+   (x, p) and the sensor noise; the AHRS error is not in the estimation model, so its
+   standard deviation (``Settings.attitude_std``) is added where it acts:
+
+   - airspeed ``Va = ||v^n - w^n||`` (eq. 4 written in NED: a rotation does not change a
+     norm, so attitude errors do not enter): var = g^T (C_w + sigma_gnss^2 I) g, g = v_r / Va
+     in NED, C_w the covariance of the total wind v_s + v_t;
+   - sideslip ``beta = asin(v_r,y / Va)`` (eq. 3): the same wind and GNSS terms through
+     d beta / d v_r, plus the yaw error turning the ground velocity (u^b sigma_yaw / Va) and the
+     roll error (w^b sigma_roll / Va). The body-y turbulence is seen by no sensor of the model
+     (the pitot sees body x, f_z body z), so its error is its prior: the variance along body y
+     is at least the Dryden sigma_v^2 at the altitude (model.turbulence_intensity with the
+     settings' W6), however small the arrival covariance has become;
+   - alpha from the wind triangle (eq. 2): wind and GNSS terms, plus the pitch error
+     (u^b sigma_pitch / Va);
+   - alpha from the aerodynamic model (eq. 1 inverted): f_z (variance R_normal[0], the
+     tuning's f_z error), Va, K C_L0 and K C_Lalpha with their covariance;
+   - stall margin = alpha_aero - stall_alpha (rad; negative below the stall angle), the
+     standard deviation of alpha_aero; ``stall_warning`` when alpha's 2-sigma upper bound
+     passes the stall angle.
+
+``beta_valid``: the estimate is valid and beta's standard deviation is at most
+``Settings.beta_valid_std``: in straight flight the lateral wind is not observable, its
+uncertainty grows and the flag falls.
+
+Divergence: the estimator never publishes a non-finite estimate, and it starts again from its
+prior (a fresh estimator, ``resets`` counted, ``reset_reason`` said) when its estimate is not
+finite, or when it no longer explains the measurements with a plausible wind: the larger of
+the normalised squared residual ((f_z - h_fz)^2 / R_fz + (u^b - h_ub)^2 / R_ub) / 2 of the
+newest sample (eq. 24 at the estimate, the raw inputs; without a pitot the f_z term only)
+and the squared turbulence in units of its own intensity, max_i (x_i / sigma_i)^2 (eq. 11-12
+at the altitude and the settings' W6: an estimator explaining nonsense by a gale), smoothed
+over one window, stays above ``divergence_threshold`` for ``divergence_time`` seconds
+(defaults 100, i.e. 10 standard deviations, for 5 s: a filter that has run away, not a gust
+or a spike).
+"""
+from __future__ import annotations
+
+import dataclasses
+import math
+
+import numpy as np
+
+from .estimators import make_estimator
+from .model import FUNCTIONS, turbulence_intensity
+from .pitot_monitor import PitotMonitor
+from .samples import (Estimate, Sample, input_vector, measurement_vector, model_sample, rotation_nb,
+                      with_imu_pitch_offset)
+from .settings import Settings
+
+OUTPUT_COLUMNS = ("airspeed_std", "alpha_aero_std", "alpha_wind_std", "beta_std", "pitot_fault", "beta_valid",
+                  "stall_margin", "stall_margin_std", "stall_warning")
+
+
+@dataclasses.dataclass(frozen=True)
+class AirData:
+    estimate: Estimate
+    airspeed_std: float  # m/s
+    alpha_aero_std: float  # rad
+    alpha_wind_std: float  # rad
+    beta_std: float  # rad
+    wind_cov: np.ndarray  # (3, 3) covariance of the total wind, NED, (m/s)^2
+    pitot_fault: bool
+    pitot_status: str  # the monitor's word: ok, no data, inconsistent, ...
+    beta_valid: bool
+    stall_margin: float  # rad, alpha_aero - stall_alpha
+    stall_margin_std: float  # rad
+    stall_warning: bool
+
+    def row(self) -> list[float]:
+        """The values of OUTPUT_COLUMNS."""
+        return [self.airspeed_std, self.alpha_aero_std, self.alpha_wind_std, self.beta_std,
+                float(self.pitot_fault), float(self.beta_valid), self.stall_margin, self.stall_margin_std,
+                float(self.stall_warning)]
+
+
+def wind_covariance(cov: np.ndarray) -> np.ndarray:
+    """Covariance of the total wind v_s + v_t (NED) from that of (x, p) = (v_t, v_s, ...)."""
+    A = np.hstack([np.eye(3), np.eye(3), np.zeros((3, 3))])
+    return A @ cov @ A.T
+
+
+def output_uncertainty(e: Estimate, sample: Sample, s: Settings) -> dict[str, float]:
+    """First-order standard deviations of airspeed, both alphas and beta (module docstring)."""
+    sample = with_imu_pitch_offset(sample, s.imu_pitch_offset)  # the airframe's attitude
+    C_w = wind_covariance(e.cov)
+    sd_gnss2 = float(np.mean(s.W[3:6]))  # the tuning's GNSS velocity variance (input noise, eq. 59)
+    C_v = C_w + sd_gnss2 * np.eye(3)  # covariance of v_r in NED
+    v_ned = np.asarray(sample.v_ned, float)
+    vr_n = v_ned - e.wind
+    Va = max(float(np.linalg.norm(vr_n)), 1.0)
+    R = rotation_nb(*sample.euler)
+    vr_b = R @ vr_n
+    ub = (R @ v_ned)[0]
+    C_b = R @ C_v @ R.T
+    sigma_v = float(np.asarray(turbulence_intensity(sample.h, s.w6(e.p[0:3]))).ravel()[1])
+    C_beta = C_b.copy()
+    C_beta[1, 1] = max(C_beta[1, 1], sigma_v ** 2 + sd_gnss2)  # the unobserved lateral gust
+    g_va = vr_b / Va
+    var_va = float(g_va @ C_b @ g_va)
+    # beta = asin(v_y / Va): d beta = (e_y - sin(beta) g_va) / (Va cos(beta)) . d v_r
+    sb = max(-0.99, min(0.99, vr_b[1] / Va))
+    g_b = (np.array([0.0, 1.0, 0.0]) - sb * g_va) / (Va * math.sqrt(1.0 - sb * sb))
+    roll_sd, yaw_sd = s.attitude_std
+    var_beta = float(g_b @ C_beta @ g_b) + (ub * yaw_sd / Va) ** 2 + (vr_b[2] * roll_sd / Va) ** 2
+    # alpha = atan2(w, u): d alpha = (u dw - w du) / (u^2 + w^2)
+    uw2 = max(vr_b[0] ** 2 + vr_b[2] ** 2, 1.0)
+    g_a = np.array([-vr_b[2], 0.0, vr_b[0]]) / uw2
+    var_alpha_wind = float(g_a @ C_b @ g_a) + (ub * roll_sd / Va) ** 2
+    # alpha_aero = (-f_z / Va^2 - K C_L0) / K C_Lalpha
+    k0, ka = float(e.p[3]), max(float(e.p[4]), 1e-4)
+    Vm = max(e.airspeed, 1.0)
+    d_fz = -1.0 / (Vm ** 2 * ka)
+    d_va = 2.0 * sample.fz / (Vm ** 3 * ka)
+    d_k = np.array([-1.0 / ka, -(-sample.fz / Vm ** 2 - k0) / ka])
+    C_k = e.cov[6:8, 6:8]
+    var_alpha_aero = d_fz ** 2 * s.R_normal[0] + d_va ** 2 * var_va + float(d_k @ C_k @ d_k)
+    return {"airspeed": math.sqrt(var_va), "beta": math.sqrt(var_beta), "alpha_wind": math.sqrt(var_alpha_wind),
+            "alpha_aero": math.sqrt(var_alpha_aero), "wind_cov": C_w}
+
+
+class AirDataEstimator:
+    """The estimator named ``name`` (mhe, ekf) with the pitot monitor and the outputs' statistics."""
+
+    def __init__(self, name: str, settings: Settings):
+        self.s = settings
+        self._name = name
+        self.core = make_estimator(name, settings)
+        self.monitor = PitotMonitor(settings)
+        self.last: Estimate | None = None
+        self.resets = 0
+        self.reset_reason = ""
+        self._misfit = math.nan  # smoothed normalised squared residual
+        self._misfit_time = 0.0  # s above the threshold
+
+    def misfit(self, e: Estimate, sample: Sample) -> float:
+        """d of the module docstring at the newest sample."""
+        sample, pitot_ok = model_sample(sample, self.s, e.x, e.p)  # what the estimator saw
+        u = input_vector(sample)
+        r = measurement_vector(sample, u) - np.asarray(FUNCTIONS["h"](e.x, u, e.p)).ravel()
+        terms = r ** 2 / np.asarray(self.s.R_normal)
+        sigma = np.maximum(np.asarray(turbulence_intensity(sample.h, self.s.w6(e.p[0:3]))).ravel(), 0.05)
+        return max(float(terms.mean() if pitot_ok else terms[0]), float(np.max((e.x / sigma) ** 2)))
+
+    def _reset(self, why: str) -> None:
+        self.core = make_estimator(self._name, self.s)
+        self.last = None
+        self.resets += 1
+        self.reset_reason = why
+        self._misfit, self._misfit_time = math.nan, 0.0
+
+    def _diverged(self, e: Estimate, sample: Sample) -> str:
+        """Why the estimator must start again, or ''."""
+        values = np.concatenate([[e.airspeed, e.alpha_aero, e.alpha_wind, e.beta], e.x, e.p])
+        if not np.all(np.isfinite(values)):
+            return f"non-finite estimate at t = {e.t:.1f} s"
+        if not e.valid or self.s.divergence_threshold <= 0.0:
+            return ""
+        d = self.misfit(e, sample)
+        a = min(1.0, 1.0 / (self.s.window + 1))
+        self._misfit = d if not math.isfinite(self._misfit) else self._misfit + a * (d - self._misfit)
+        self._misfit_time = self._misfit_time + self.s.dt if self._misfit > self.s.divergence_threshold else 0.0
+        if self._misfit_time >= self.s.divergence_time - 1e-9:
+            return (f"diverged at t = {e.t:.1f} s: measurements or turbulence {self._misfit ** 0.5:.0f} standard "
+                    f"deviations off for {self._misfit_time:.0f} s")
+        return ""
+
+    @property
+    def name(self) -> str:
+        return self.core.name
+
+    def step(self, sample: Sample) -> AirData:
+        s = self.s
+        fault = self.monitor.update(sample, self.last)
+        core_sample = dataclasses.replace(sample, pitot=math.nan) if fault else sample
+        e = self.core.step(core_sample)
+        why = self._diverged(e, core_sample)
+        if why:
+            self._reset(why)
+            e = self.core.step(core_sample)  # the fresh prior's first (invalid) estimate: finite
+        self.last = e
+        sd = output_uncertainty(e, sample, s)
+        margin = e.alpha_aero - s.stall_alpha
+        return AirData(
+            estimate=e, airspeed_std=sd["airspeed"], alpha_aero_std=sd["alpha_aero"], alpha_wind_std=sd["alpha_wind"],
+            beta_std=sd["beta"], wind_cov=sd["wind_cov"], pitot_fault=fault, pitot_status=self.monitor.status,
+            beta_valid=bool(e.valid and sd["beta"] <= s.beta_valid_std),
+            stall_margin=margin, stall_margin_std=sd["alpha_aero"],
+            stall_warning=bool(e.valid and margin + 2.0 * sd["alpha_aero"] > 0.0))

@@ -1,0 +1,154 @@
+"""The pitot monitor and the outputs' standard deviations (air_data.py, pitot_monitor.py)."""
+import math
+
+import numpy as np
+import pytest
+
+from airdata_estimator.air_data import output_uncertainty, wind_covariance
+from airdata_estimator.pitot_monitor import PitotMonitor
+from airdata_estimator.samples import Estimate, Sample, SolverInfo, rotation_nb
+from airdata_estimator.settings import load_settings
+
+K0, KA, GAMMA, ALPHA = 0.0118, 0.549, 1.1, 0.03
+OK = SolverInfo("test", True, "ok", 1, 0.0, 0.0)
+
+
+def _estimate(t, cov=None, airspeed=18.0, alpha=ALPHA, beta=0.0, wind=(0.0, 0.0, 0.0), valid=True):
+    cov = np.diag([1e-2] * 3 + [1e-2] * 3 + [1e-8, 1e-6, 1e-6]) if cov is None else cov
+    p = np.array([*wind, K0, KA, GAMMA])
+    return Estimate(t, np.zeros(3), p, cov, airspeed, alpha, alpha, beta, valid, OK)
+
+
+def _sample(t, va=18.0, pitot_factor=1.0, pitot=None):
+    """Level flight north in still air at alpha = ALPHA: f_z from eq. 1, the pitot u_r / GAMMA."""
+    fz = -va ** 2 * (K0 + KA * ALPHA)
+    reading = va * math.cos(ALPHA) / GAMMA * pitot_factor if pitot is None else pitot
+    return Sample(t, fz, 0.0, (va, 0.0, 0.0), (0.0, ALPHA, 0.0), reading, 100.0)  # pitch = alpha, level
+
+
+def _run(monitor, factors, t0=0.0):
+    """Feed 10 Hz samples with the given pitot factors; the fault flag per tick."""
+    flags = []
+    for i, f in enumerate(factors):
+        t = t0 + 0.1 * i
+        flags.append(monitor.update(_sample(t, pitot_factor=f), _estimate(t)))
+    return np.array(flags)
+
+
+def test_consistent_pitot_is_never_faulty_and_a_low_one_is_found_and_cleared():
+    # no long-term mean (bias_tau huge) and threshold 0.1, so that the times are analytic
+    s = load_settings("default", pitot_monitor_start=0.0, pitot_bias_tau=1e9, pitot_fault_threshold=0.1)
+    m = PitotMonitor(s)
+    healthy = _run(m, [1.0] * 600)
+    assert not healthy.any() and abs(m.statistic) < 1e-9
+    # 20 % low: the smoothed |e| (tau 2 s) passes 0.1 after 2 ln 2 = 1.4 s, then 1 s more
+    low = _run(m, [0.8] * 100, t0=60.0)
+    first = int(np.argmax(low))
+    assert low[-1] and 0.1 * first == pytest.approx(2.0 * math.log(2.0) + 1.0, abs=0.25)
+    assert m.status.startswith("inconsistent with the lift (-1")  # the smoothed e when declared
+    back = _run(m, [1.0] * 200, t0=70.0)
+    # |e| below 0.05 after 2 ln 4 = 2.8 s (27 ticks of the discrete filter, factor 0.95), then
+    # 10 s of consistency (100 ticks, the first of them included) clear it
+    n_below = math.ceil(math.log(0.25) / math.log(0.95)) - 1
+    assert back[0] and not back[-1] and int(np.argmin(back)) == pytest.approx(n_below + 99, abs=1)
+    assert m.detections == 1
+
+
+def test_a_steady_bias_is_learnt_a_change_is_a_fault():
+    """Defaults (threshold 0.15, long-term mean over 60 s): a pitot 10 % high from the start
+    (a lift model 10 % off) is never a fault; the same pitot dropping 25 % more is one."""
+    m = PitotMonitor(load_settings("default", pitot_monitor_start=0.0))
+    assert not _run(m, [1.1] * 3000).any()
+    assert abs(m.statistic) < 0.01
+    drop = _run(m, [0.85] * 100, t0=300.0)
+    assert drop[-1] and m.detections == 1
+
+
+def test_missing_reading_is_a_fault_at_once_and_the_monitor_waits_to_arm():
+    s = load_settings("default")  # arms 120 s after the first valid estimate
+    m = PitotMonitor(s)
+    assert not _run(m, [0.5] * 600).any()  # 60 s: not armed yet, a bad pitot is not judged
+    assert m.update(_sample(61.0, pitot=math.nan), _estimate(61.0)) and m.status == "no data"
+    assert _run(m, [0.5] * 1000, t0=62.0)[-1]  # armed at 120 s: still faulty, now inconsistent
+    assert m.status.startswith("inconsistent")
+
+
+def test_no_check_without_learnt_lift_or_load():
+    m = PitotMonitor(load_settings("default", pitot_monitor_start=0.0))
+    cov = np.diag([1e-2] * 7 + [0.2 ** 2, 1e-6])  # K C_Lalpha std 0.2 of 0.549: not learnt
+    for i in range(100):
+        assert not m.update(_sample(0.1 * i, pitot_factor=0.5), _estimate(0.1 * i, cov=cov))
+    assert math.isnan(m.statistic)
+
+
+def test_standard_deviations_match_monte_carlo():
+    """First-order airspeed, beta and alpha_wind standard deviations against sampling the
+    nonlinear wind triangle (eq. 2-4) with the same covariances (fixed seed)."""
+    s = load_settings("default", attitude_std=(0.0, 0.0))
+    rng = np.random.default_rng(7)
+    A = rng.standard_normal((9, 9)) * 0.3
+    cov = A @ A.T + np.diag([0.1] * 9)
+    cov[6:, :] = cov[:, 6:] = 0.0
+    cov[6:, 6:] = np.diag([1e-6, 1e-4, 1e-6])
+    euler = (0.2, 0.05, 0.7)
+    wind = np.array([2.0, -5.0, 0.3])
+    v_ned = np.array([15.0, 8.0, -1.0])
+    vr = rotation_nb(*euler) @ (v_ned - wind)
+    Va = float(np.linalg.norm(vr))
+    e = _estimate(0.0, cov=cov, airspeed=Va, alpha=math.atan2(vr[2], vr[0]), beta=math.asin(vr[1] / Va), wind=wind)
+    sample = Sample(0.0, -9.0, 0.0, tuple(v_ned), euler, 16.0, 100.0)
+    sd = output_uncertainty(e, sample, s)
+    n = 200000
+    C_w = wind_covariance(cov)
+    w = wind + rng.multivariate_normal(np.zeros(3), C_w, n)
+    v = v_ned + math.sqrt(np.mean(s.W[3:6])) * rng.standard_normal((n, 3))
+    vr = (rotation_nb(*euler) @ (v - w).T).T
+    va = np.linalg.norm(vr, axis=1)
+    assert sd["airspeed"] == pytest.approx(np.std(va), rel=0.03)
+    assert sd["beta"] == pytest.approx(np.std(np.arcsin(vr[:, 1] / va)), rel=0.05)
+    assert sd["alpha_wind"] == pytest.approx(np.std(np.arctan2(vr[:, 2], vr[:, 0])), rel=0.05)
+
+
+def test_attitude_errors_widen_beta_and_alpha():
+    e = _estimate(0.0)
+    sample = _sample(0.0)
+    tight = output_uncertainty(e, sample, load_settings("default", attitude_std=(0.0, 0.0)))
+    loose = output_uncertainty(e, sample, load_settings("default", attitude_std=(math.radians(0.5), math.radians(2))))
+    # yaw error turns the ground velocity: beta's variance grows by (u^b sigma_yaw / Va)^2
+    assert loose["beta"] ** 2 - tight["beta"] ** 2 == pytest.approx(math.radians(2) ** 2 * math.cos(ALPHA) ** 2, rel=0.01)
+    assert loose["alpha_wind"] > tight["alpha_wind"] and loose["airspeed"] == tight["airspeed"]
+
+
+def test_the_unobserved_lateral_gust_bounds_beta_from_below():
+    """However confident the arrival covariance, beta's standard deviation is at least the
+    Dryden sigma_v (at h, W6 from the steady wind) over the airspeed."""
+    from airdata_estimator.model import turbulence_intensity
+    s = load_settings("default", attitude_std=(0.0, 0.0), turbulence_w6="6")
+    e = _estimate(0.0, cov=np.diag([1e-8] * 6 + [1e-8, 1e-8, 1e-8]))
+    sd = output_uncertainty(e, _sample(0.0), s)
+    sigma_v = float(np.asarray(turbulence_intensity(100.0, 6.0)).ravel()[1])
+    assert sd["beta"] == pytest.approx(math.sqrt(sigma_v ** 2 + np.mean(s.W[3:6])) / 18.0, rel=0.01)
+    assert sd["airspeed"] < 0.05  # the lateral gust does not enter the airspeed to first order
+
+
+@pytest.mark.parametrize("name", ["mhe", "ekf"])
+def test_divergence_resets_to_the_prior_and_says_so(name):
+    """A deliberate inconsistency: from 30 s on the accelerometer reads f_z = +80 m/s^2 in
+    level flight, which no lift coefficients within the bounds (eq. 53) can explain. The
+    estimator starts again from its prior (counted, with the reason) and stays finite; on
+    consistent data it never resets."""
+    from airdata_estimator.air_data import AirDataEstimator
+    for bad, expect in ((False, 0), (True, 1)):
+        est = AirDataEstimator(name, load_settings("default"))
+        outs = []
+        for i in range(600):
+            s = _sample(0.1 * i)
+            if bad and i >= 300:
+                s = Sample(s.t, 80.0, s.q, s.v_ned, s.euler, s.pitot, s.h)
+            outs.append(est.step(s))
+        assert all(np.all(np.isfinite(o.estimate.row())) for o in outs)
+        if expect:
+            assert est.resets >= 1 and est.reset_reason.startswith("diverged at t = ")
+            assert "standard deviations off for" in est.reset_reason
+        else:
+            assert est.resets == 0

@@ -1,0 +1,79 @@
+"""Realistic sensors and pitot faults end to end through the command line (issue: realistic
+sensors and outputs that beat doing nothing): simulate with ``--sensors realistic --fault``,
+estimate with ``--config real``, evaluate. One seed of ``./airdata reproduce-realistic``
+(seed 3, 700 s, fault at 300 s, as in README's table; about 80 s per flight): the 5-seed
+and 10-flight measurements are in README. (A 400-s flight with the drift at 250 s, seed 11,
+gave 1.59 m/s during the fault: less time to learn the lift before, less time after.)"""
+from __future__ import annotations
+
+import csv
+import json
+import math
+import pathlib
+import subprocess
+
+import pytest
+
+ROOT = pathlib.Path(__file__).resolve().parent.parent
+
+
+def airdata(*args: str) -> subprocess.CompletedProcess:
+    return subprocess.run([str(ROOT / "airdata"), *args], capture_output=True, text=True, timeout=600)
+
+
+@pytest.fixture(scope="module", params=["pitot_drift", "pitot_dropout"])
+def faulty_flight(request, tmp_path_factory):
+    folder = tmp_path_factory.mktemp(request.param)
+    flight, est, metrics = folder / "flight.csv", folder / "est.csv", folder / "m.json"
+    r = airdata("simulate", "--sensors", "realistic", "--seed", "3", "--fault", f"{request.param}@300",
+                "--out", str(flight))
+    assert r.returncode == 0, r.stderr
+    r = airdata("estimate", str(flight), "--config", "real", "--out", str(est))
+    assert r.returncode == 0, r.stderr
+    r = airdata("evaluate", str(est), "--truth", str(flight), "--json", str(metrics))
+    assert r.returncode == 0, r.stderr
+    return request.param, flight, est, json.loads(metrics.read_text()), r.stdout
+
+
+def test_the_fault_is_detected_and_airspeed_stays_usable(faulty_flight):
+    """Detected, no false alarm before, airspeed RMSE from then <= 1.5 m/s (the issue's bound).
+    The issue's 5 s after becoming visible is met by the dropout (at once) and MISSED by the
+    drift: 7.6-12.6 s over seeds 3-5 (README, reproduce-realistic); the bound here, 15 s, is
+    that measurement with a margin, to catch a regression, not the target."""
+    kind, flight, est, m, out = faulty_flight
+    f = m["pitot_fault"]
+    assert f["visible_from_s"] >= 300.0 and f["false_alarms"] == 0
+    assert f["detected_at_s"] is not None and f["delay_s"] <= 15.0
+    assert f["airspeed_rmse_during_fault_mps"] <= 1.5
+    assert "pitot fault visible from" in out
+    if kind == "pitot_dropout":  # no reading at all: declared at once
+        assert f["delay_s"] == pytest.approx(0.0, abs=0.11)
+
+
+def test_the_log_does_not_reveal_the_fault_and_the_estimate_has_the_new_columns(faulty_flight):
+    kind, flight, est, m, _ = faulty_flight
+    with open(flight) as fh:
+        header = next(csv.reader(fh))
+    assert not any("fault" in h for h in header)
+    with open(est) as fh:
+        rows = list(csv.DictReader(fh))
+    for col in ("pitot_fault", "beta_valid", "stall_margin", "stall_margin_std", "airspeed_std", "beta_std"):
+        assert col in rows[0]
+    assert {r["pitot_fault"] for r in rows} == {"0", "1"} and {r["beta_valid"] for r in rows} <= {"0", "1"}
+    assert all(math.isfinite(float(r[c])) for r in rows for c in ("airspeed", "alpha_aero", "stall_margin",
+                                                                  "stall_margin_std", "beta_std"))
+    assert set(m["coverage_2sigma"]) >= {"airspeed_mps", "alpha_aero_deg", "alpha_wind_deg", "beta_deg"}
+
+
+@pytest.mark.parametrize("args, message", [
+    (("--fault", "pitot_melted@3"), "unknown fault 'pitot_melted'"),
+    (("--fault", "pitot_blocked"), "--fault expects KIND@SECONDS"),
+    (("--sensor", "pitot_nose=0.1"), "unknown sensor setting 'pitot_nose'"),
+    (("--sensor", "pitot_noise=abc"), "--sensor expects NAME=VALUE with a number"),
+    (("--sensors", "perfect"), "invalid choice: 'perfect'"),
+])
+def test_bad_sensor_and_fault_options(args, message, tmp_path):
+    r = airdata("simulate", "--duration", "1", *args, "--out", str(tmp_path / "x.csv"))
+    assert r.returncode == 2
+    lines = [line for line in r.stderr.splitlines() if not line.startswith("airdata setup")]
+    assert len(lines) == 1 and message in lines[0] and "Traceback" not in r.stderr

@@ -1,0 +1,155 @@
+"""``airdata reproduce-realistic``: the realistic-sensors results (README "Realistic sensors").
+
+Three sets of flights of the ``paper`` scenario with ``--sensors realistic`` (wind 6 m/s
+from 90 deg, W6 6 m/s), each estimated with ``--config real`` exactly as the command line
+does it (the flight is written as a canonical log, read back with the config's GNSS
+latency, stepped through the pitot monitor and the MHE, evaluated against its truth):
+
+- accuracy: ``--seeds`` fault-free 700 s flights from ``--first-seed`` (default 5 from seed
+  3: seeds 1 and 2 chose the preset), first ``--skip`` seconds left out; RMSE beside the
+  trivial baselines, the 2-sigma coverage of every output with a standard deviation,
+  gamma after 200 s against the true scale 1.15 and against the effective scale
+  (u_r over the healthy reading: the pitot's 0.3 m/s offset makes it 1.128 at 18 m/s);
+- faults: each of pitot_blocked, pitot_drift, pitot_dropout at ``--fault-at`` s on the
+  first three seeds: detection delay after the fault became visible (evaluation.py), false
+  alarms before, airspeed RMSE while it is visible;
+- false alarms: ``--free`` fault-free 600 s flights (seeds 10, 11, ...).
+
+Prints the tables with each target of the issue and MET/MISSED; ``--json`` keeps every number.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import multiprocessing
+import pathlib
+import statistics
+import sys
+import tempfile
+import time
+
+KEYS = ("alpha_aero_deg", "alpha_wind_deg", "beta_deg", "airspeed_mps", "wind_n_mps", "wind_e_mps")
+FAULTS = ("pitot_blocked", "pitot_drift", "pitot_dropout")
+GAMMA_TRUE = 1.15
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("--config", default="real", help="estimator settings (default real)")
+    parser.add_argument("--seeds", type=int, default=5, help="fault-free accuracy flights (default 5)")
+    parser.add_argument("--first-seed", type=int, default=3, help="first accuracy seed (default 3)")
+    parser.add_argument("--free", type=int, default=10, help="600 s fault-free flights for false alarms (default 10)")
+    parser.add_argument("--fault-at", type=float, default=300.0, help="fault start, s (default 300)")
+    parser.add_argument("--skip", type=float, default=100.0)
+    parser.add_argument("--jobs", type=int, default=2, help="parallel workers (default 2)")
+    parser.add_argument("--json", help="write all numbers as JSON")
+
+
+def _run(job):
+    kind, seed, duration, fault, config, skip = job
+    from airdata_estimator.air_data import OUTPUT_COLUMNS, AirDataEstimator
+    from airdata_estimator.evaluation import evaluate, read_truth
+    from airdata_estimator.flightlog import read_flight_log
+    from airdata_estimator.samples import COLUMNS
+    from airdata_estimator.settings import load_settings
+    from uav_sim.airframe import load_airframe
+    from uav_sim.flightlog import write_flight_log
+    from uav_sim.scenarios import get_scenario
+    from uav_sim.sensors import parse_fault, sensor_config
+    from uav_sim.simulator import SimConfig, Simulator, WindConfig
+    import numpy as np
+
+    faults = () if fault is None else (parse_fault(fault),)
+    cfg = SimConfig(wind=WindConfig(6.0, 90.0, 6.0), sensors=sensor_config("realistic"), seed=seed, faults=faults)
+    settings = load_settings(config)
+    with tempfile.TemporaryDirectory() as tmp:
+        flight = pathlib.Path(tmp) / "flight.csv"
+        write_flight_log(flight, Simulator(load_airframe("x8"), get_scenario("paper"), cfg).run(duration))
+        samples, _ = read_flight_log(flight, rate=settings.rate, gnss_latency=settings.gnss_velocity_latency)
+        truth = read_truth(flight)
+    est = AirDataEstimator("mhe", settings)
+    rows = []
+    for s in samples:
+        air = est.step(s)
+        rows.append(air.estimate.row() + air.row())
+    rows = np.array(rows)
+    cols = {c: rows[:, i] for i, c in enumerate(COLUMNS + OUTPUT_COLUMNS)}
+    ev = evaluate(cols, truth, skip)
+    late = cols["t"] >= 200.0
+    return {"kind": kind, "seed": seed, "fault": fault, "rmse": ev.rmse, "baselines": ev.baselines,
+            "coverage": ev.coverage, "beta_valid": ev.beta_valid, "pitot_fault": ev.pitot_fault,
+            "coefficients": ev.coefficients,
+            "gamma_after_200s": float(np.median(cols["gamma"][late])) if late.any() else None}
+
+
+def _mean_sd(values) -> str:
+    values = [v for v in values if v is not None]
+    if not values:
+        return "-"
+    if len(values) == 1:
+        return f"{values[0]:.3f}"
+    return f"{statistics.mean(values):.3f} ± {statistics.stdev(values):.3f}"
+
+
+def _verdict(ok: bool) -> str:
+    return "MET" if ok else "MISSED"
+
+
+def main(args: argparse.Namespace) -> int:
+    seeds = list(range(args.first_seed, args.first_seed + args.seeds))
+    jobs = [("accuracy", s, 700.0, None, args.config, args.skip) for s in seeds]
+    jobs += [("fault", s, 700.0, f"{f}@{args.fault_at:g}", args.config, args.skip) for f in FAULTS for s in seeds[:3]]
+    jobs += [("free", 10 + i, 600.0, None, args.config, args.skip) for i in range(args.free)]
+    t0 = time.monotonic()
+    results = []
+    with multiprocessing.get_context("spawn").Pool(max(1, args.jobs)) as pool:
+        for i, res in enumerate(pool.imap_unordered(_run, jobs), 1):
+            results.append(res)
+            sys.stderr.write(f"reproduce-realistic: {i}/{len(jobs)} {res['kind']} seed {res['seed']}"
+                             f"{' ' + res['fault'] if res['fault'] else ''} ({time.monotonic() - t0:.0f} s)\n")
+    acc = sorted((r for r in results if r["kind"] == "accuracy"), key=lambda r: r["seed"])
+    print(f"Realistic sensors, config {args.config}, seeds {seeds[0]}-{seeds[-1]}, RMSE after {args.skip:g} s "
+          "(mean ± standard deviation over seeds)\n")
+    print("| quantity | MHE | trivial baseline | 2-sigma coverage | verdict |")
+    print("|---|---|---|---|---|")
+    for k in KEYS:
+        ours, base = [r["rmse"][k] for r in acc], [r["baselines"][k] for r in acc]
+        cov = [r["coverage"].get(k) for r in acc]
+        beats = sum(o < b for o, b in zip(ours, base))
+        print(f"| {k} | {_mean_sd(ours)} | {_mean_sd(base)} | {_mean_sd(cov)} | beats doing nothing on {beats}/{len(acc)} |")
+    bv = [r["beta_valid"] for r in acc if r["beta_valid"]]
+    if bv:
+        print(f"\nbeta_valid on {_mean_sd([100 * b['share_valid'] for b in bv])} % of the ticks")
+    gam = [r["gamma_after_200s"] for r in acc]
+    eff = [r["coefficients"].get("gamma_effective_truth") for r in acc]
+    va, raw = [r["rmse"]["airspeed_mps"] for r in acc], [r["baselines"]["airspeed_mps"] for r in acc]
+    print("\nTargets (issue: realistic sensors):")
+    print(f"- airspeed RMSE <= raw pitot / 5 and <= 0.3 m/s: worst {max(va):.3f} m/s, raw pitot best {min(raw):.3f} "
+          f"-> {_verdict(all(v <= 0.3 and v <= b / 5 for v, b in zip(va, raw)))}")
+    al = [r["rmse"]["alpha_aero_deg"] for r in acc]
+    print(f"- alpha_aero <= 0.5 deg: worst {max(al):.3f} -> {_verdict(max(al) <= 0.5)}")
+    wind = [max(r["rmse"]["wind_n_mps"], r["rmse"]["wind_e_mps"]) for r in acc]
+    print(f"- horizontal wind <= 0.5 m/s per axis: worst {max(wind):.3f} -> {_verdict(max(wind) <= 0.5)}")
+    err = [abs(g / GAMMA_TRUE - 1) for g in gam]
+    print(f"- gamma within 2 % of {GAMMA_TRUE} after 200 s: {', '.join(f'{g:.4f}' for g in gam)} (worst "
+          f"{100 * max(err):.1f} %; effective scale {_mean_sd(eff)}) -> {_verdict(max(err) <= 0.02)}")
+    faults = [r for r in results if r["kind"] == "fault"]
+    print("\n| fault | seed | visible from s | detected at s | delay s | false alarms before | airspeed RMSE during m/s | raw pitot m/s |")
+    print("|---|---|---|---|---|---|---|---|")
+    ok_delay, ok_rmse = True, True
+    for r in sorted(faults, key=lambda r: (r["fault"], r["seed"])):
+        f = r["pitot_fault"]
+        delay = f.get("delay_s")
+        ok_delay &= delay is not None and delay <= 5.0
+        ok_rmse &= (f.get("airspeed_rmse_during_fault_mps") or 99) <= 1.5
+        fmt = lambda v: "-" if v is None else f"{v:.1f}" if isinstance(v, float) else str(v)  # noqa: E731
+        print(f"| {r['fault'].split('@')[0]} | {r['seed']} | {fmt(f.get('visible_from_s'))} | {fmt(f.get('detected_at_s'))} "
+              f"| {fmt(delay)} | {f.get('false_alarms')} | {f.get('airspeed_rmse_during_fault_mps', float('nan')):.3f} "
+              f"| {f.get('airspeed_rmse_raw_pitot_during_fault_mps', float('nan')):.3f} |")
+    free = [r for r in results if r["kind"] == "free"]
+    alarms = sum(r["pitot_fault"].get("false_alarms", 0) for r in free)
+    print(f"\n- each fault detected within 5 s of becoming visible: {_verdict(ok_delay)}")
+    print(f"- airspeed RMSE during the fault <= 1.5 m/s: {_verdict(ok_rmse)}")
+    print(f"- false detections over {len(free)} fault-free 600 s flights: {alarms} -> {_verdict(alarms == 0)}")
+    if args.json:
+        pathlib.Path(args.json).write_text(json.dumps(results, indent=2))
+    return 0
