@@ -46,10 +46,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 def _run(job):
     kind, seed, duration, fault, config, skip = job
-    from airdata_estimator.air_data import OUTPUT_COLUMNS, AirDataEstimator
+    from airdata_estimator.air_data import ALL_COLUMNS, AirDataEstimator
     from airdata_estimator.evaluation import evaluate, read_truth
     from airdata_estimator.flightlog import read_flight_log
-    from airdata_estimator.samples import COLUMNS
     from airdata_estimator.settings import load_settings
     from uav_sim.airframe import load_airframe
     from uav_sim.flightlog import write_flight_log
@@ -67,12 +66,8 @@ def _run(job):
         samples, _ = read_flight_log(flight, rate=settings.rate, gnss_latency=settings.gnss_velocity_latency)
         truth = read_truth(flight)
     est = AirDataEstimator("mhe", settings)
-    rows = []
-    for s in samples:
-        air = est.step(s)
-        rows.append(air.estimate.row() + air.row())
-    rows = np.array(rows)
-    cols = {c: rows[:, i] for i, c in enumerate(COLUMNS + OUTPUT_COLUMNS)}
+    rows = np.array([est.step(s).full_row() for s in samples])
+    cols = {c: rows[:, i] for i, c in enumerate(ALL_COLUMNS)}
     ev = evaluate(cols, truth, skip)
     late = cols["t"] >= 200.0
     return {"kind": kind, "seed": seed, "fault": fault, "rmse": ev.rmse, "baselines": ev.baselines,

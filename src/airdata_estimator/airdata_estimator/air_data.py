@@ -54,12 +54,13 @@ import numpy as np
 from .estimators import make_estimator
 from .model import FUNCTIONS, turbulence_intensity
 from .pitot_monitor import PitotMonitor
-from .samples import (Estimate, Sample, input_vector, measurement_vector, model_sample, rotation_nb,
+from .samples import (COLUMNS, Estimate, Sample, input_vector, measurement_vector, model_sample, rotation_nb,
                       with_imu_pitch_offset)
 from .settings import Settings
 
 OUTPUT_COLUMNS = ("airspeed_std", "alpha_aero_std", "alpha_wind_std", "beta_std", "pitot_fault", "beta_valid",
                   "stall_margin", "stall_margin_std", "stall_warning")
+ALL_COLUMNS = COLUMNS + OUTPUT_COLUMNS  # an estimate row then its outputs (AirData.full_row)
 
 
 @dataclasses.dataclass(frozen=True)
@@ -82,6 +83,10 @@ class AirData:
         return [self.airspeed_std, self.alpha_aero_std, self.alpha_wind_std, self.beta_std,
                 float(self.pitot_fault), float(self.beta_valid), self.stall_margin, self.stall_margin_std,
                 float(self.stall_warning)]
+
+    def full_row(self) -> list[float]:
+        """The values of ALL_COLUMNS."""
+        return self.estimate.row() + self.row()
 
 
 def wind_covariance(cov: np.ndarray) -> np.ndarray:
@@ -161,8 +166,7 @@ class AirDataEstimator:
 
     def _diverged(self, e: Estimate, sample: Sample) -> str:
         """Why the estimator must start again, or ''."""
-        values = np.concatenate([[e.airspeed, e.alpha_aero, e.alpha_wind, e.beta], e.x, e.p])
-        if not np.all(np.isfinite(values)):
+        if not e.is_finite():
             return f"non-finite estimate at t = {e.t:.1f} s"
         if not e.valid or self.s.divergence_threshold <= 0.0:
             return ""

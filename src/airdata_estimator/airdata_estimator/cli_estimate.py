@@ -13,10 +13,9 @@ import time
 
 import numpy as np
 
-from .air_data import OUTPUT_COLUMNS, AirDataEstimator
+from .air_data import ALL_COLUMNS, AirDataEstimator
 from .estimators import ESTIMATORS
 from .flightlog import FlightLogError, read_flight_log
-from .samples import COLUMNS
 from .settings import load_settings
 
 EXTRA = ("valid", "solver_ok", "iterations", "solve_time_ms")
@@ -51,7 +50,7 @@ def main(args: argparse.Namespace) -> int:
     try:
         with open(tmp, "w", newline="") as fh:
             writer = csv.writer(fh)
-            writer.writerow(COLUMNS + OUTPUT_COLUMNS + EXTRA)
+            writer.writerow(ALL_COLUMNS + EXTRA)
             for sample in samples:
                 air = estimator.step(sample)
                 e = air.estimate
@@ -59,7 +58,7 @@ def main(args: argparse.Namespace) -> int:
                 if e.valid:
                     times.append(e.solver.solve_time)
                     failures += not e.solver.success
-                writer.writerow([f"{v:.10g}" for v in e.row() + air.row()]
+                writer.writerow([f"{v:.10g}" for v in air.full_row()]
                                 + [int(e.valid), int(e.solver.success), e.solver.iterations,
                                    f"{e.solver.solve_time * 1e3:.3f}"])
                 if bar:

@@ -56,8 +56,8 @@ from airdata_msgs.msg import AeroCoefficients, AirData, EstimatorStatus
 
 from .air_data import AirDataEstimator
 from .estimators import ESTIMATORS
-from .ros_inputs import (SampleAssembler, airspeed_from_differential_pressure, enu_to_ned, flu_to_frd,
-                         ned_to_enu, quaternion_enu_flu_to_euler_ned_frd)
+from .ros_inputs import (SampleAssembler, airspeed_from_differential_pressure, covariance_ned_to_enu, enu_to_ned,
+                         flu_to_frd, ned_to_enu, quaternion_enu_flu_to_euler_ned_frd)
 from .samples import rotation_nb
 from .settings import load_settings
 
@@ -299,8 +299,7 @@ class EstimatorNode(Node):
                     self.get_logger().warn(f"estimator reset to its prior: {self.estimator.reset_reason}")
                 if not est.solver.success:
                     self.counts["failures"] += 1
-                values = np.concatenate([[est.airspeed, est.alpha_aero, est.alpha_wind, est.beta], est.x, est.p])
-                if not np.all(np.isfinite(values)):  # never publish NaN: start again instead
+                if not est.is_finite():  # never publish NaN (AirDataEstimator resets first; a last guard)
                     self.counts["non_finite"] += 1
                     self._reset(f"non-finite estimate at t = {sample.t:.1f} s")
                     return
@@ -317,9 +316,8 @@ class EstimatorNode(Node):
         stamp = _to_time(est.t)
         P = est.cov
 
-        def cov_enu(cov_ned):  # 3x3 NED covariance -> ENU (x, y swapped), row-major
-            T = np.array([[0.0, 1.0, 0.0], [1.0, 0.0, 0.0], [0.0, 0.0, -1.0]])
-            return [float(v) for v in (T @ cov_ned @ T.T).ravel()]
+        def cov_enu(cov_ned):  # row-major, for the messages' float64[9]
+            return [float(v) for v in covariance_ned_to_enu(cov_ned).ravel()]
 
         air = AirData()
         air.header.stamp, air.header.frame_id = stamp, self.frame_id

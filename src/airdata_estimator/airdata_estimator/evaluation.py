@@ -134,11 +134,10 @@ def evaluate(est: dict[str, np.ndarray], truth: dict[str, np.ndarray], skip_s: f
     if "true_wind_s_n" in tr:
         for axis in "ned":
             err[f"wind_s_{axis}_mps"] = est[f"wind_s_{axis}"] - tr[f"true_wind_s_{axis}"]
-    valid = keep
     for k, std_name in COVERED.items():
         if std_name in est and k in err:
             scale = deg if k.endswith("_deg") else 1.0
-            e, sd = err[k][valid], est[std_name][valid] * scale
+            e, sd = err[k][keep], est[std_name][keep] * scale
             ok = np.isfinite(e) & np.isfinite(sd)
             coverage[k] = float(np.mean(np.abs(e[ok]) <= 2.0 * sd[ok])) if ok.any() else float("nan")
     beta_valid: dict[str, float] = {}

@@ -181,7 +181,7 @@ class MHE:
         self._prev_first = (x_first, p_first, self.window[0][0])
         x_k, eu_k, p = self.nlp.last(w_opt)
         self._last = (x_k, p)
-        self._track_turbulence(x_k, u_tilde, wu[3] < NO_INFORMATION)
+        self._track_turbulence(x_k, u_tilde, has_pitot)
         u_k = np.concatenate([u_tilde[0:4] - eu_k, u_tilde[4:]])
         info = SolverInfo(self.nlp.name, ok, status, iterations, elapsed, cost)
         return make_estimate(sample.t, x_k, p, self.P_hat, u_k, sample.fz, True, info)

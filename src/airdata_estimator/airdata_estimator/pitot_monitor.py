@@ -80,8 +80,7 @@ class PitotMonitor:
         s, dt = self.s, self.s.dt
         self._fz.append(sample.fz)
         if not math.isfinite(sample.pitot):
-            if not self.fault or self.status != "no data":
-                self.detections += not self.fault
+            self.detections += not self.fault
             self.fault, self.status, self.statistic = True, "no data", math.nan
             self._over = self._under = 0.0
             return True

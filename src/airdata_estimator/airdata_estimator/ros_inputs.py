@@ -37,6 +37,11 @@ def ned_to_enu(v) -> np.ndarray:
     return R_ENU_NED @ np.asarray(v, dtype=float)
 
 
+def covariance_ned_to_enu(cov) -> np.ndarray:
+    """A 3x3 covariance of an NED vector as the covariance of the same vector in ENU."""
+    return R_ENU_NED @ np.asarray(cov, dtype=float) @ R_ENU_NED.T
+
+
 def flu_to_frd(v) -> np.ndarray:
     return R_FLU_FRD @ np.asarray(v, dtype=float)
 

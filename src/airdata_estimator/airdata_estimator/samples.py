@@ -136,6 +136,11 @@ class Estimate:
     valid: bool  # False until the estimator has a full window / converged start
     solver: SolverInfo
 
+    def is_finite(self) -> bool:
+        """All outputs, the turbulence and the parameters are finite (never publish otherwise)."""
+        values = np.concatenate([[self.airspeed, self.alpha_aero, self.alpha_wind, self.beta], self.x, self.p])
+        return bool(np.all(np.isfinite(values)))
+
     @property
     def p_std(self) -> np.ndarray:
         """(6) standard deviations of p."""

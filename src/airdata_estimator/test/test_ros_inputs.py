@@ -87,3 +87,11 @@ def test_a_pitot_gone_for_the_timeout_forms_samples_without_it():
             b.buffers[role].add(t, v)
     assert b.sample(1.0)[0] is None and b.sample(2.5)[0] is None  # 1.5 s since the first sample time
     assert math.isnan(b.sample(3.1)[0].pitot)
+
+
+def test_covariance_ned_to_enu():
+    from airdata_estimator.ros_inputs import covariance_ned_to_enu
+    cov = np.array([[1.0, 0.1, 0.2], [0.1, 2.0, 0.3], [0.2, 0.3, 3.0]])  # N, E, D
+    enu = covariance_ned_to_enu(cov)
+    # E, N, U: variances swapped in x, y; a covariance with down changes sign with up
+    np.testing.assert_allclose(enu, [[2.0, 0.1, -0.3], [0.1, 1.0, -0.2], [-0.3, -0.2, 3.0]])
