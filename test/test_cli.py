@@ -157,22 +157,46 @@ def test_bench_quick_writes_the_rows(tmp_path):
                             capture_output=True, text=True, timeout=600)
     assert result.returncode == 0, result.stderr
     rows = json.loads(out.read_text())
-    assert [(r["mode"], r["window"]) for r in rows] == [("ipopt", 20), ("fast", 20), ("rti", 20), ("ekf", None)]
+    assert [(r["mode"], r["window"]) for r in rows] == [("ipopt", 20), ("fast", 20), ("rti", 20), ("rti2", 20),
+                                                      ("do-mpc", 20), ("ekf", None), ("node", 20)]
     keys = ("median_ms", "p90_ms", "p99_ms", "max_ms", "rmse_alpha_aero_deg", "rmse_beta_deg", "rmse_airspeed_mps")
     for r in rows:
         assert all(math.isfinite(r[k]) and r[k] >= 0.0 for k in keys), r
         assert r["median_ms"] <= r["p90_ms"] <= r["p99_ms"] <= r["max_ms"], r
     assert "52.0 ms per MHE iteration" in result.stdout and "| fast | 20 |" in result.stdout
+    node = rows[-1]  # the live node at 10x real time: 100 Hz of input messages per topic
+    assert node["input_rate_hz"] == 100.0 and node["ticks"] > 400 and node["clean_exit"], node
+    assert 0.0 < node["input_driven_share"] <= 1.0 and "| 10x real time | 100 Hz |" in result.stdout
     assert rows[1]["rmse_alpha_aero_deg"] == pytest.approx(rows[0]["rmse_alpha_aero_deg"], rel=1e-3)
 
 
 @pytest.mark.parametrize("args, message", [
     (("bench", "--modes", "ipopt,warp"), "--modes: unknown mode 'warp'"),
     (("bench", "--windows", "20,x"), "--windows: not a list of integers"),
+    (("tune-check", "--variants", "fz_var*4,warp"), "tune-check: unknown variant 'warp'"),
+    (("tune-check", "--config", "nosuch"), "nosuch"),
 ])
 def test_bench_bad_input(args, message):
     result = airdata(*args)
     assert result.returncode == 2 and message in result.stderr and "Traceback" not in result.stderr, result.stderr
+
+
+def test_tune_check_compares_the_preset_with_the_best_variant(tmp_path):
+    """A small tuning check (one 150 s flight, one variant): both metrics reported, the best per
+    flight is the lower of the two runs, so preset / best >= 1, and the JSON keeps the runs."""
+    out = tmp_path / "tune.json"
+    r = airdata("tune-check", "--seeds", "1", "--duration", "150", "--skip", "60", "--variants", "fz_var*4",
+                "--json", str(out))
+    assert r.returncode == 0, r.stderr
+    data = json.loads(out.read_text())
+    assert sorted((run["variant"], run["seed"]) for run in data["runs"]) == [("fz_var*4", 3), ("preset", 3)]
+    for metric in ("alpha_aero_deg", "airspeed_mps"):
+        rep = data["report"][metric]
+        runs = {run["variant"]: run["rmse"][metric] for run in data["runs"]}
+        assert rep["best_per_flight"] == [min(runs.values())] and rep["preset"] == [runs["preset"]]
+        assert rep["ratio_per_flight"][0] >= 1.0 and rep["ratio_single"] >= 1.0
+        assert f"| preset | {runs['preset']:.3f} |" in r.stdout
+    assert "within 1.2x on every seed" in r.stdout
 
 
 ALFA = ROOT.parent / "shared" / "data" / "alfa"

@@ -90,8 +90,10 @@ def test_paper_scenario_regression(paper_start):
 @pytest.fixture(scope="module")
 def solver_runs():
     samples = Simulator(load_airframe("x8"), get_scenario("paper"), SimConfig(seed=0)).run(60.0)
-    return {solver: run_estimator(make_estimator("mhe", load_settings("default", solver=solver)), samples)
-            for solver in ("ipopt", "fast", "rti")}
+    solvers = {"ipopt": {"solver": "ipopt"}, "fast": {"solver": "fast"},
+               "rti": {"solver": "rti", "rti_iterations": 1}, "rti2": {"solver": "rti", "rti_iterations": 2}}
+    return {name: run_estimator(make_estimator("mhe", load_settings("default", **changes)), samples)
+            for name, changes in solvers.items()}
 
 
 def test_fast_solver_gives_the_ipopt_solution(solver_runs):
@@ -113,3 +115,15 @@ def test_rti_stays_close_to_the_converged_solution(solver_runs):
         assert np.all(np.isfinite(rti[key][valid])), key
     assert np.max(np.abs(np.degrees(rti["alpha_aero"][valid] - ref["alpha_aero"][valid]))) < 1.0
     assert np.max(np.abs(rti["airspeed"][valid] - ref["airspeed"][valid])) < 0.1
+
+
+def test_two_gauss_newton_steps_reach_the_converged_solution(solver_runs):
+    """The shipped solver (default.yaml: rti with 2 steps per tick) tracks ipopt tick by tick:
+    measured over these 60 s, at most 0.06 deg of alpha, 0.0015 m/s, 0.01 deg of beta (one
+    step: 0.57 deg, 0.0096 m/s, 0.22 deg); bounds with a margin, and the second step must help."""
+    ref, rti2, rti = solver_runs["ipopt"], solver_runs["rti2"], solver_runs["rti"]
+    valid = ref["t"] >= 2.0
+    gap2 = {k: np.max(np.abs(rti2[k][valid] - ref[k][valid])) for k in ("alpha_aero", "airspeed", "beta")}
+    gap1 = {k: np.max(np.abs(rti[k][valid] - ref[k][valid])) for k in ("alpha_aero", "airspeed", "beta")}
+    assert gap2["alpha_aero"] < np.radians(0.25) and gap2["airspeed"] < 0.005 and gap2["beta"] < np.radians(0.1), gap2
+    assert all(gap2[k] < gap1[k] / 3.0 for k in gap2), (gap1, gap2)

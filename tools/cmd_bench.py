@@ -10,8 +10,13 @@ The paper's figure (0.0520 s per MHE iteration at L = 20, 2.5 GHz Core i7, MATLA
 + IPOPT) is printed beside the table. A benchmark, not a test: nothing here fails on a
 slow machine.
 
-Modes: ``ipopt``, ``fast``, ``rti`` (mhe_nlp.py says what each is) and ``ekf`` (no window:
-one row). ``do-mpc`` (the issue's comparison with do-mpc's MHE class) is not built yet.
+Modes: ``ipopt``, ``fast``, ``rti`` (mhe_nlp.py says what each is), ``rti2`` (``rti`` with
+two Gauss-Newton steps per tick, ``rti_iterations: 2``: the shipped configs' solver) and
+``ekf`` (no window: one row), and ``node``: the estimator node live on the simulator's
+topics (``bench_node.py``): its end-to-end latency at 1x real time (10 Hz inputs) and at 10x
+(100 Hz), skipped ticks, and the RMSE of its live estimates (the latency rows reuse the
+solve-time keys: ``median_ms`` ... ``max_ms`` are the latency's). ``do-mpc``: the same problem
+through do-mpc's MHE class (``bench_dompc.py`` says where it differs).
 """
 from __future__ import annotations
 
@@ -23,7 +28,10 @@ import platform
 import sys
 import time
 
-MODES = ("ipopt", "fast", "rti", "ekf")
+MODES = ("ipopt", "fast", "rti", "rti2", "do-mpc", "ekf", "node")
+# mode -> settings changes on the default config; rti2: two Gauss-Newton SQP steps per tick
+SOLVER_OF = {"ipopt": {"solver": "ipopt"}, "fast": {"solver": "fast"}, "rti": {"solver": "rti", "rti_iterations": 1},
+             "rti2": {"solver": "rti", "rti_iterations": 2}}
 PAPER_MS = 52.0  # seed section V: 0.0520 s per MHE iteration at L = 20
 
 
@@ -93,7 +101,7 @@ def run_one(mode: str, window: int | None, inputs, truth, skip: float) -> dict:
     if mode == "ekf":
         estimator = make_estimator("ekf", load_settings("default"))
     else:
-        estimator = make_estimator("mhe", load_settings("default", solver=mode, window=window))
+        estimator = make_estimator("mhe", load_settings("default", window=window, **SOLVER_OF[mode]))
     rows, solve_ms, tick_ms, iterations, failed = [], [], [], [], 0
     for s in tqdm(inputs, desc=f"bench {mode} L={window or '-'}", unit="tick", file=sys.stderr,
                   leave=False, mininterval=1.0):
@@ -140,6 +148,19 @@ def format_rows(rows: list[dict]) -> str:
     return "\n".join(out)
 
 
+def format_node_rows(rows: list[dict]) -> str:
+    out = ["| estimator_node | input rate | latency median ms | p90 | p99 | max | solve median ms | input-driven "
+           "ticks | ticks | skipped | missing | alpha_aero deg | beta deg | airspeed m/s |",
+           "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+    for r in rows:
+        out.append(f"| {r['real_time_factor']:g}x real time | {r['input_rate_hz']:g} Hz | {r['median_ms']:.2f} | "
+                   f"{r['p90_ms']:.2f} | {r['p99_ms']:.2f} | {r['max_ms']:.2f} | {r['solve_median_ms']:.2f} | "
+                   f"{100 * r['input_driven_share']:.0f} % | {r['ticks']} | {r['skipped_ticks']} | "
+                   f"{r['missing_ticks']} | {r['rmse_alpha_aero_deg']:.3f} | {r['rmse_beta_deg']:.3f} | "
+                   f"{r['rmse_airspeed_mps']:.4f} |")
+    return "\n".join(out)
+
+
 def goals(rows: list[dict]) -> list[str]:
     """The issue's goals at L = 20, each MET or MISSED with the measured number."""
     by = {(r["mode"], r["window"]): r for r in rows}
@@ -150,7 +171,7 @@ def goals(rows: list[dict]) -> list[str]:
         worst = max(r[k] / ref[k] - 1.0 for k in ("rmse_alpha_aero_deg", "rmse_beta_deg", "rmse_airspeed_mps"))
         return worst <= 0.05, worst
 
-    for mode, limit in (("fast", 2.0), ("rti", 0.5)):
+    for mode, limit in (("fast", 2.0), ("rti", 0.5), ("rti2", 2.0)):
         r = by.get((mode, 20))
         if r is None:
             continue
@@ -160,14 +181,32 @@ def goals(rows: list[dict]) -> list[str]:
             ok_a, worst = within(r)
             line += f"; worst RMSE change vs ipopt {100 * worst:+.1f}% (goal <= +5%: {'MET' if ok_a else 'MISSED'})"
         lines.append(line)
-    for mode in ("ipopt", "fast", "rti"):
+    for mode in ("ipopt", "fast", "rti", "rti2", "do-mpc"):
         small, large = by.get((mode, 10)), by.get((mode, 100))
         if small and large:
             ratio = large["median_ms"] / small["median_ms"]
             lines.append(f"{mode}: solve median L = 100 / L = 10 = {ratio:.1f} (linear growth allows <= 10: "
                          f"{'MET' if ratio <= 10.0 else 'MISSED'})")
-    lines.append("do-mpc: not built yet, so the 'fast at least 10x faster than do-mpc' goal is NOT measured")
-    lines.append("node end-to-end latency: not in this benchmark yet (NOT measured)")
+    dm = by.get(("do-mpc", 20))
+    for mode in ("fast", "rti2"):
+        r = by.get((mode, 20))
+        if dm and r:
+            ratio = dm["tick_median_ms"] / r["tick_median_ms"]  # whole ticks: do-mpc's make_step against our step
+            lines.append(f"{mode} against do-mpc at L = 20, whole tick: {ratio:.1f}x faster (do-mpc make_step "
+                         f"{dm['tick_median_ms']:.2f} ms, {mode} step {r['tick_median_ms']:.2f} ms; goal >= 10x: "
+                         f"{'MET' if ratio >= 10.0 else 'MISSED'})")
+    for r in rows:
+        if r["mode"] != "node":
+            continue
+        if r["real_time_factor"] == 1.0:
+            ok = r["median_ms"] <= 10.0
+            lines.append(f"node at 10 Hz (1x real time): latency median {r['median_ms']:.2f} ms (goal <= 10 ms: "
+                         f"{'MET' if ok else 'MISSED'})")
+        if r["input_rate_hz"] >= 100.0:
+            n = r["skipped_ticks"] + r["missing_ticks"]
+            lines.append(f"node at {r['input_rate_hz']:g} Hz input ({r['real_time_factor']:g}x): {r['skipped_ticks']} "
+                         f"skipped, {r['missing_ticks']} missing of {r['ticks'] + r['missing_ticks']} ticks (goal: "
+                         f"none skipped: {'MET' if n == 0 else 'MISSED'})")
     return lines
 
 
@@ -190,16 +229,28 @@ def main(args: argparse.Namespace) -> int:
     truth = truth_columns(samples)
     inputs = [to_estimator_sample(s) for s in samples]
     rows = []
-    for mode in modes:
+    for mode in [m for m in modes if m != "node"]:
         for window in ([None] if mode == "ekf" else windows):
-            rows.append(run_one(mode, window, inputs, truth, skip))
+            if mode == "do-mpc":
+                import bench_dompc
+                rows.append(bench_dompc.run(inputs, truth, window, skip))
+            else:
+                rows.append(run_one(mode, window, inputs, truth, skip))
             r = rows[-1]
             sys.stderr.write(f"bench: {mode} L={window or '-'}: solve median {r['median_ms']:.2f} ms, "
                              f"alpha_aero {r['rmse_alpha_aero_deg']:.3f} deg\n")
     print(f"airdata bench, {time.strftime('%Y-%m-%d')}, {machine()}")
     print(f"flight: paper scenario, seed 0, wind 6 m/s from 90 deg, {duration:g} s, RMSE after {skip:g} s; "
           f"paper: {PAPER_MS} ms per MHE iteration at L = 20 (2.5 GHz Core i7, MATLAB + CasADi + IPOPT)\n")
-    print(format_rows(rows))
+    if any(r["mode"] != "node" for r in rows):
+        print(format_rows([r for r in rows if r["mode"] != "node"]))
+    if "node" in modes:
+        import bench_node
+        runs = [(10.0, 60.0)] if args.quick else [(1.0, 40.0), (10.0, 300.0)]
+        for rtf, seconds in runs:
+            rows.append(bench_node.measure(rtf, seconds, min(skip, seconds / 2)))
+        print()
+        print(format_node_rows([r for r in rows if r["mode"] == "node"]))
     print()
     for line in goals(rows):
         print(line)

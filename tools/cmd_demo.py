@@ -11,14 +11,10 @@ from __future__ import annotations
 
 import argparse
 import math
-import os
 import pathlib
-import random
-import signal
-import subprocess
 import time
 
-from cmd_run import resolve_executable
+from ros_processes import NodeProcesses, log_dir, private_domain
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -46,8 +42,7 @@ def main(args: argparse.Namespace) -> int:
             pathlib.Path(args.out).mkdir(parents=True, exist_ok=True)
         except OSError as exc:
             raise DemoError(f"cannot create {args.out}: {exc.strerror}") from None
-    domain = str(random.Random(os.getpid()).randint(101, 200))
-    os.environ.update(ROS_DOMAIN_ID=domain, ROS_AUTOMATIC_DISCOVERY_RANGE="LOCALHOST", PYTHONUNBUFFERED="1")
+    domain = private_domain()
     import numpy as np
     import rclpy
     from geometry_msgs.msg import TwistStamped
@@ -58,17 +53,12 @@ def main(args: argparse.Namespace) -> int:
     from airdata_estimator.ros_inputs import airspeed_from_differential_pressure, quaternion_enu_flu_to_euler_ned_frd
     from airdata_msgs.msg import AeroCoefficients, AirData
 
-    logdir = pathlib.Path(os.environ.get("AIRDATA_ROOT", ".")) / "log" / "demo"
-    logdir.mkdir(parents=True, exist_ok=True)
-    procs = []
-    for pkg, exe, params in (
+    logdir = log_dir("demo")
+    nodes = NodeProcesses([
         ("uav_sim", "sim_node", ["-p", f"real_time_factor:={args.rtf}", "-p", f"seed:={args.seed}",
                                  "-p", f"duration:={args.duration + 2.0}"]),
         ("airdata_estimator", "estimator_node", ["-p", "use_sim_time:=true", "-p", f"estimator:={args.estimator}"]),
-    ):
-        out = open(logdir / f"{exe}.log", "w")
-        procs.append((exe, subprocess.Popen([str(resolve_executable(pkg, exe)), "--ros-args", *params],
-                                            stdout=out, stderr=subprocess.STDOUT), out))
+    ], logdir).start()
     print(f"demo: sim_node (X8, paper mission, wind 6 m/s from 90 deg, seed {args.seed}) at {args.rtf:g}x real "
           f"time and estimator_node ({args.estimator}) on ROS domain {domain}; {args.duration:g} s of flight "
           f"(about {args.duration / args.rtf:.0f} s); logs in {logdir}")
@@ -90,7 +80,7 @@ def main(args: argparse.Namespace) -> int:
     try:
         while t_last < args.duration:
             rclpy.spin_once(node, timeout_sec=0.1)
-            if any(p.poll() is not None for _, p, _ in procs):
+            if nodes.exited():
                 raise DemoError(f"a node exited early; see {logdir}")
             if time.monotonic() - started > 60.0 and not data["est"]:
                 raise DemoError(f"no estimates after 60 s; see {logdir}")
@@ -108,17 +98,7 @@ def main(args: argparse.Namespace) -> int:
     except KeyboardInterrupt:
         print("demo: interrupted")
     finally:
-        for _, p, _ in procs:
-            if p.poll() is None:
-                p.send_signal(signal.SIGINT)
-        codes = []
-        for name, p, out in procs:
-            try:
-                codes.append((name, p.wait(15)))
-            except subprocess.TimeoutExpired:
-                p.kill()
-                codes.append((name, "killed"))
-            out.close()
+        nodes.stop()
         node.destroy_node()
         rclpy.try_shutdown()
     common = sorted(set(data["est"]) & set(data["truth"]) & set(data["att"]) & set(data["vel"]) & set(data["pitot"])
@@ -158,5 +138,5 @@ def main(args: argparse.Namespace) -> int:
         out.mkdir(parents=True, exist_ok=True)
         (out / "metrics.json").write_text(json.dumps(ev.as_json(), indent=2))
         print(f"demo: {out / 'metrics.json'} and {len(write_plots({args.estimator: ev}, out))} PNG figures in {out}")
-    print(f"demo: nodes exited with {', '.join(f'{n} {c}' for n, c in codes)}")
-    return 0 if all(c == 0 for _, c in codes) else 1
+    print(f"demo: nodes exited with {nodes.summary()}")
+    return 0 if nodes.clean() else 1

@@ -44,36 +44,47 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--json", help="write all numbers as JSON")
 
 
-def _run(job):
-    kind, seed, duration, fault, config, skip = job
-    from airdata_estimator.air_data import ALL_COLUMNS, AirDataEstimator
-    from airdata_estimator.evaluation import evaluate, read_truth
-    from airdata_estimator.flightlog import read_flight_log
-    from airdata_estimator.settings import load_settings
+def simulate_flight(path, seed: int, duration: float, fault: str | None = None) -> None:
+    """Fly the ``paper`` scenario with realistic sensors (wind 6 m/s from 90 deg, W6 6) into ``path``."""
     from uav_sim.airframe import load_airframe
     from uav_sim.flightlog import write_flight_log
     from uav_sim.scenarios import get_scenario
     from uav_sim.sensors import parse_fault, sensor_config
     from uav_sim.simulator import SimConfig, Simulator, WindConfig
-    import numpy as np
 
     faults = () if fault is None else (parse_fault(fault),)
     cfg = SimConfig(wind=WindConfig(6.0, 90.0, 6.0), sensors=sensor_config("realistic"), seed=seed, faults=faults)
-    settings = load_settings(config)
-    with tempfile.TemporaryDirectory() as tmp:
-        flight = pathlib.Path(tmp) / "flight.csv"
-        write_flight_log(flight, Simulator(load_airframe("x8"), get_scenario("paper"), cfg).run(duration))
-        samples, _ = read_flight_log(flight, rate=settings.rate, gnss_latency=settings.gnss_velocity_latency)
-        truth = read_truth(flight)
+    write_flight_log(path, Simulator(load_airframe("x8"), get_scenario("paper"), cfg).run(duration))
+
+
+def estimate_and_score(path, settings, skip: float) -> dict:
+    """Estimate a logged flight as ``./airdata estimate`` does (pitot monitor + MHE) and score it."""
+    from airdata_estimator.air_data import ALL_COLUMNS, AirDataEstimator
+    from airdata_estimator.evaluation import evaluate, read_truth
+    from airdata_estimator.flightlog import read_flight_log
+    import numpy as np
+
+    samples, _ = read_flight_log(path, rate=settings.rate, gnss_latency=settings.gnss_velocity_latency)
+    truth = read_truth(path)
     est = AirDataEstimator("mhe", settings)
     rows = np.array([est.step(s).full_row() for s in samples])
     cols = {c: rows[:, i] for i, c in enumerate(ALL_COLUMNS)}
     ev = evaluate(cols, truth, skip)
     late = cols["t"] >= 200.0
-    return {"kind": kind, "seed": seed, "fault": fault, "rmse": ev.rmse, "baselines": ev.baselines,
-            "coverage": ev.coverage, "beta_valid": ev.beta_valid, "pitot_fault": ev.pitot_fault,
-            "coefficients": ev.coefficients,
+    return {"rmse": ev.rmse, "baselines": ev.baselines, "coverage": ev.coverage, "beta_valid": ev.beta_valid,
+            "pitot_fault": ev.pitot_fault, "coefficients": ev.coefficients,
             "gamma_after_200s": float(np.median(cols["gamma"][late])) if late.any() else None}
+
+
+def _run(job):
+    kind, seed, duration, fault, config, skip = job
+    from airdata_estimator.settings import load_settings
+
+    with tempfile.TemporaryDirectory() as tmp:
+        flight = pathlib.Path(tmp) / "flight.csv"
+        simulate_flight(flight, seed, duration, fault)
+        scores = estimate_and_score(flight, load_settings(config), skip)
+    return {"kind": kind, "seed": seed, "fault": fault, **scores}
 
 
 def _mean_sd(values) -> str:

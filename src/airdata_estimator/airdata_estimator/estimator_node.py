@@ -4,14 +4,20 @@ A thin adapter (robot_localization's split): the core (``mhe.py``/``ekf.py``) kn
 nothing of ROS; this node owns the parameters, subscriptions, time, diagnostics and the
 rejection of bad or old data. Frames and time alignment: ``ros_inputs.py``.
 
-Each tick (``rate`` Hz on the node clock: simulation time with ``use_sim_time``) a
-sample is formed at ``tick time - input_delay`` from the buffered inputs (interpolated,
-never extrapolated) and handed to a worker thread that runs one estimator step and
-publishes (a tick whose timer fired late also forms the sample times it missed, so the
-estimator's 10 Hz grid stays uniform). If the worker is still busy with the previous
-tick, the tick is skipped and counted (``EstimatorStatus.skipped_ticks``): no queueing, and the executor is never
-blocked by a solve. (A skipped tick leaves a gap the estimator's fixed-step model does
-not know of; at our solve times, about 10 ms of a 100 ms tick, it does not happen.)
+Samples are formed on the estimator's grid (``rate`` Hz of the inputs' stamps) from the
+buffered inputs (interpolated, never extrapolated) and handed to a worker thread that runs
+one estimator step and publishes. A sample time runs as soon as every input has a message
+stamped at or after it (``SampleAssembler.ready``: input-driven, the latency is the solve);
+a timer on the node clock (simulation time with ``use_sim_time``) is the fallback, forming
+``tick time - input_delay`` from whatever is there (late, slow or stale inputs; a tick
+whose timer fired late also forms the sample times it missed, so the estimator's 10 Hz
+grid stays uniform). ``EstimatorStatus.latency`` is the wall time from the arrival of the
+input that completed a sample (or the timer tick) to its publication. A busy worker is never queued behind: its pending sample
+times are formed together once it is free, at most 5 (half a second); older ones are given
+up and counted (``EstimatorStatus.skipped_ticks``, with the times whose inputs never
+came), so the executor is never blocked by a solve and the estimator never falls behind.
+(A skipped time leaves a gap the estimator's fixed-step model does not know of; at our
+solve times, about 3 ms of a 100 ms tick, it does not happen.)
 
 Inputs by role, each with a topic and a type parameter (profiles: ``profile:=uav_sim``,
 the default, or ``profile:=mavros``; any ``<role>_topic``/``<role>_type`` given overrides):
@@ -37,10 +43,12 @@ entry, ERROR while the pitot is judged faulty).
 """
 from __future__ import annotations
 
+import collections
 import concurrent.futures
 import math
 import sys
 import threading
+import time
 
 import numpy as np
 import rclpy
@@ -160,12 +168,17 @@ class EstimatorNode(Node):
 
         self._worker = concurrent.futures.ThreadPoolExecutor(max_workers=1)
         self._busy = threading.Lock()
-        self.counts = {"ticks": 0, "skipped": 0, "starved": 0, "failures": 0, "resets": 0, "non_finite": 0}
+        # the worker wakes the executor when it is free (_on_input runs there, where the inputs are)
+        self._wake = self.create_guard_condition(self._on_input)
+        self.counts = {"ticks": 0, "skipped": 0, "starved": 0, "failures": 0, "resets": 0, "non_finite": 0,
+                       "input_driven": 0}
+        self.latencies: collections.deque = collections.deque(maxlen=200)  # s, input in -> estimate out
         self._last_now = -math.inf
         self._carried = {"rejected": 0, "dropped": 0}  # input counts of buffers before a reset
         self._last_missing: list[str] = []
         self._last_estimate = None
         self._last_sample_t = -math.inf
+        self._ready_mark = (math.nan, 0.0)  # (sample time, wall time it became formable)
         self.create_timer(self.period, self._tick)
         self.create_timer(float(g("status_period")), self._publish_diagnostics)
         self.get_logger().info(
@@ -179,6 +192,8 @@ class EstimatorNode(Node):
         if not self.assembler.buffers[role].add(t, values):
             self.get_logger().warn(f"rejected {role} message stamped {t:.3f} s (non-finite, duplicate or too old; "
                                    f"{self.assembler.buffers[role].stats.rejected} so far)", throttle_duration_sec=5.0)
+            return
+        self._on_input()
 
     def _now(self) -> float:
         return self.get_clock().now().nanoseconds * 1e-9
@@ -253,6 +268,24 @@ class EstimatorNode(Node):
         self.counts["resets"] += 1
         self.get_logger().warn(f"estimator reset: {why}")
 
+    def _on_input(self) -> None:
+        """Run the next sample times at once when their last input has arrived (``ready``):
+        the latency is then the solve, not ``input_delay``. The timer stays the fallback for
+        late, missing or stale inputs (zero-order hold, the pitot timeout)."""
+        if not math.isfinite(self._last_sample_t):
+            return  # the timer starts the grid
+        t = self._last_sample_t + self.period
+        if not self.assembler.ready(round(t, 9)):
+            return
+        if self._ready_mark[0] != round(t, 9):  # when the next sample became formable: latency from here
+            self._ready_mark = (round(t, 9), time.monotonic())
+        for _ in range(50):  # the newest sample time the inputs allow
+            if not self.assembler.ready(round(t + self.period, 9)):
+                break
+            t += self.period
+        if self._busy.acquire(blocking=False):  # busy: the next input or the timer tries again
+            self._submit(t, input_driven=True, since=self._ready_mark[1])
+
     def _tick(self) -> None:
         now = self._now()
         if now < self._last_now - 1.0 and self._busy.acquire(blocking=False):
@@ -262,33 +295,45 @@ class EstimatorNode(Node):
         t = round((now - self.input_delay) / self.period) * self.period
         if t <= self._last_sample_t + 1e-9:
             return
-        if not self._busy.acquire(blocking=False):
-            self.counts["skipped"] += 1
-            return
-        # Normally one new sample time per tick; when the timer fired late (the clock
-        # jumped), the sample times it missed are formed too, so the estimator's grid stays
-        # uniform (at most 5; beyond that the gap is left and counted as starved).
-        first = self._last_sample_t + self.period if math.isfinite(self._last_sample_t) else t
-        first = max(first, t - 4 * self.period)
-        times = [first + k * self.period for k in range(int(round((t - first) / self.period)) + 1)]
+        if self._busy.acquire(blocking=False):  # busy: these times stay pending
+            self._submit(t, input_driven=False)
+
+    def _submit(self, t_newest: float, input_driven: bool, since: float | None = None) -> None:
+        """Form the pending sample times up to ``t_newest`` and hand them to the worker (``_busy``
+        is held). Normally one; after a slow solve or a late timer the ones missed too, so the
+        estimator's grid stays uniform, but at most 5: older pending times are skipped and
+        counted (``skipped_ticks``), so the estimator never falls further behind. ``since``: the
+        wall time the oldest of them became formable (the latency's start; default now)."""
+        formed = time.monotonic() if since is None else since
+        start = self._last_sample_t + self.period if math.isfinite(self._last_sample_t) else t_newest
+        first = max(start, t_newest - 4 * self.period)
+        behind = int(round((first - start) / self.period))
+        if behind > 0:  # more than 5 pending: the oldest are given up
+            self.counts["skipped"] += behind
+            self._last_sample_t = first - self.period
+        times = [first + k * self.period for k in range(int(round((t_newest - first) / self.period)) + 1)]
         samples = []
         for ts in times:
             sample, missing = self.assembler.sample(round(ts, 9))
             self._last_missing = missing
             if sample is None:
-                self.counts["starved"] += 1
+                self.counts["starved"] += 1  # attempts without every input (diagnostics)
                 if self._last_estimate is not None:
                     self.get_logger().warn(f"no sample at t = {ts:.1f} s: stale or missing input "
                                            f"{', '.join(missing)}", throttle_duration_sec=5.0)
             else:
                 samples.append(sample)
+        if not samples and not input_driven:
+            self._busy.release()  # the timer's times stay pending: an input may only be late
+            return
+        self.counts["skipped"] += len(times) - len(samples)  # these times cannot be formed any more
+        self._last_sample_t = times[-1]
         if not samples:
             self._busy.release()
             return
-        self._last_sample_t = t
-        self._worker.submit(self._solve, samples)
+        self._worker.submit(self._solve, samples, formed, input_driven)
 
-    def _solve(self, samples) -> None:
+    def _solve(self, samples, formed: float, input_driven: bool) -> None:
         try:
             for sample in samples:
                 resets = self.estimator.resets
@@ -304,14 +349,15 @@ class EstimatorNode(Node):
                     self._reset(f"non-finite estimate at t = {sample.t:.1f} s")
                     return
                 self._last_estimate = est
-                self._publish(air)
+                self._publish(air, formed, input_driven)
         except Exception as exc:  # never let a bad tick kill the worker silently
             self.counts["failures"] += 1
             self.get_logger().error(f"estimator step failed at t = {samples[-1].t:.2f} s: {exc}")
         finally:
             self._busy.release()
+            self._wake.trigger()  # the inputs of the next sample may have come meanwhile
 
-    def _publish(self, out) -> None:
+    def _publish(self, out, formed: float, input_driven: bool) -> None:
         est = out.estimate
         stamp = _to_time(est.t)
         P = est.cov
@@ -362,7 +408,12 @@ class EstimatorNode(Node):
         wind.twist.covariance = list(cov)
         self.pub_wind.publish(wind)
 
-        self.pub_status.publish(self._status(est, stamp))
+        latency = time.monotonic() - formed
+        self.latencies.append(latency)
+        self.counts["input_driven"] += input_driven
+        st = self._status(est, stamp)
+        st.latency, st.input_driven = latency, input_driven
+        self.pub_status.publish(st)
 
     def _excitation(self) -> float:
         core = self.estimator.core
@@ -384,7 +435,7 @@ class EstimatorNode(Node):
         st.excited = st.excitation >= 0.5
         bufs = self.assembler.buffers.values()
         st.ticks = self.counts["ticks"]
-        st.skipped_ticks = self.counts["skipped"] + self.counts["starved"]
+        st.skipped_ticks = self.counts["skipped"]
         st.rejected_inputs = self._carried["rejected"] + sum(b.stats.rejected for b in bufs)
         st.dropped_inputs = self._carried["dropped"] + sum(b.stats.dropped for b in bufs)
         st.solver_failures = self.counts["failures"]
@@ -427,6 +478,8 @@ class EstimatorNode(Node):
             s.values = [KeyValue(key="solve_time_ms", value=f"{1e3 * est.solver.solve_time:.2f}"),
                         KeyValue(key="iterations", value=str(est.solver.iterations)),
                         KeyValue(key="excitation", value=f"{self._excitation():.2f}"),
+                        KeyValue(key="latency_median_ms", value=f"{1e3 * float(np.median(self.latencies)):.2f}"
+                                 if self.latencies else "-"),
                         *[KeyValue(key=k, value=str(v)) for k, v in self.counts.items()]]
         arr.status.append(s)
         m = self.estimator.monitor

@@ -273,7 +273,7 @@ class EliminatedNLP(_WindowNLP):
             qp = {"N": L, "nx": nx, "nu": nu, "ng": [0] * (L + 1), "inf": 1e4, "error_on_fail": False,
                   "hpipm": {"iter_max": 50, "warm_start": 0, "mode": "speed"}}
             self.solver = ca.nlpsol("mhe_rti", "sqpmethod", nlp, {
-                "qpsol": "hpipm", "qpsol_options": qp, "hess_lag": hess, "max_iter": 1,
+                "qpsol": "hpipm", "qpsol_options": qp, "hess_lag": hess, "max_iter": s.rti_iterations,
                 "print_header": False, "print_iteration": False, "print_status": False, "print_time": False,
                 "error_on_fail": False, "calc_lam_p": False})
         self._bounds()

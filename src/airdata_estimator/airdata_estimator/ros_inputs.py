@@ -153,6 +153,22 @@ class SampleAssembler:
             "altitude": InputBuffer(1, max_age=max_age),  # h
         }
 
+    def _pitot_gone(self, t: float) -> bool:
+        """No pitot message for ``pitot_timeout`` s before t (or since the first sample time)."""
+        last = self.buffers["pitot"].stats.last_stamp
+        since = last if math.isfinite(last) else (t if self._first_t is None else self._first_t)
+        return t - since >= self.pitot_timeout
+
+    def ready(self, t: float) -> bool:
+        """Every role has a message stamped at or after t (the GNSS velocity: t + latency), so
+        ``sample(t)`` interpolates and no later message can change it; a gone pitot does not
+        hold it up. What lets the node run a tick as soon as its last input arrives."""
+        for role, buf in self.buffers.items():
+            need = t + self.gnss_latency if role == "gnss_velocity" else t
+            if not buf.stats.last_stamp >= need and not (role == "pitot" and self._pitot_gone(t)):
+                return False
+        return True
+
     def sample(self, t: float) -> tuple[Sample | None, list[str]]:
         """The sample at ``t`` and the roles without a usable input. Any role missing: no sample,
         except the pitot once it has sent nothing for ``pitot_timeout`` seconds (a dropout, or
@@ -169,11 +185,8 @@ class SampleAssembler:
             values[role] = v
         if [m for m in missing if m != "pitot"]:
             return None, missing
-        if "pitot" in missing:
-            last = self.buffers["pitot"].stats.last_stamp
-            since = last if math.isfinite(last) else self._first_t
-            if t - since < self.pitot_timeout:
-                return None, missing
+        if "pitot" in missing and not self._pitot_gone(t):
+            return None, missing
         imu, att, vel = values["imu"], values["attitude"], values["gnss_velocity"]
         pitot = math.nan if values["pitot"] is None else float(values["pitot"][0])
         return Sample(t, float(imu[0]), float(imu[1]), tuple(vel), tuple(att), pitot,

@@ -107,6 +107,9 @@ class Settings:
     imu_pitch_offset: float = 0.0
     max_iter: int = 100  # NLP iterations per tick (ipopt, fast)
     tol: float = 1e-8  # NLP tolerance (ipopt, fast)
+    # Gauss-Newton SQP steps per tick of ``rti`` (1: real-time iteration as Diehl et al.; more
+    # steps move it toward the converged solution of ``fast``, each costs one QP).
+    rti_iterations: int = 1
 
     def __post_init__(self) -> None:
         lengths = {"x0": 3, "p0": 6, "P0": 9, "Q": 9, "R_normal": 2, "R_maneuver": 2, "W": 7,
@@ -134,6 +137,8 @@ class Settings:
             raise SettingsError("'gnss_velocity_latency' must be in [0, 1] s")
         if not (self.pitot_fault_time >= 0.0 and self.pitot_monitor_start >= 0.0):
             raise SettingsError("'pitot_fault_time' and 'pitot_monitor_start' must be non-negative")
+        if self.rti_iterations < 1:
+            raise SettingsError("'rti_iterations' must be at least 1")
         if self.window < 1 or self.collocation_degree < 1:
             raise SettingsError("'window' and 'collocation_degree' must be at least 1")
         if self.turbulence_w6 != "auto":

@@ -89,6 +89,28 @@ def test_a_pitot_gone_for_the_timeout_forms_samples_without_it():
     assert math.isnan(b.sample(3.1)[0].pitot)
 
 
+def test_ready_when_every_role_has_reached_the_sample_time():
+    """``ready(t)``: the node may run t on its last input; GNSS must reach t + latency; a gone
+    pitot does not hold a sample up, a late one does."""
+    a = SampleAssembler(gnss_latency=0.1, pitot_timeout=2.0)
+    inputs = {"imu": (-9.8, 0.0), "attitude": (0.0, 0.0, 0.0), "gnss_velocity": (18.0, 0.0, 0.0),
+              "altitude": (100.0,), "pitot": (18.0,)}
+    for role in inputs:
+        a.buffers[role].add(1.0, inputs[role])
+    assert not a.ready(1.0)  # the GNSS velocity of 1.0 s arrives stamped 1.1 s
+    a.buffers["gnss_velocity"].add(1.1, inputs["gnss_velocity"])
+    assert a.ready(1.0) and not a.ready(1.05)
+    sample, missing = a.sample(1.0)
+    assert missing == [] and sample.pitot == 18.0
+    for k in range(1, 30):  # the pitot falls silent after 1.0 s
+        for role in ("imu", "attitude", "altitude"):
+            a.buffers[role].add(1.0 + 0.1 * k, inputs[role])
+        a.buffers["gnss_velocity"].add(1.1 + 0.1 * k, inputs["gnss_velocity"])
+    assert not a.ready(2.0)  # 1 s without a pitot: late, waited for
+    assert a.ready(3.1)  # 2.1 s: gone
+    assert math.isnan(a.sample(3.1)[0].pitot)
+
+
 def test_covariance_ned_to_enu():
     from airdata_estimator.ros_inputs import covariance_ned_to_enu
     cov = np.array([[1.0, 0.1, 0.2], [0.1, 2.0, 0.3], [0.2, 0.3, 3.0]])  # N, E, D

@@ -7,6 +7,9 @@ int32 return_status                 # 0 solved; >0 solved with a warning; <0 fai
 string status_text                  # the solver's own word for the return status
 int32 iterations                    # solver iterations this tick
 float64 solve_time                  # wall time of this tick's solve, s
+float64 latency                     # wall time, s, from the input message that completed this
+                                    # tick's sample (or the timer tick that formed it) to publication
+bool input_driven                   # this tick ran on its completing input (false: on the timer)
 float64 cost                        # optimal cost (MHE) or normalised innovation squared (filter)
 int32 window_length                 # L: intervals in the horizon (0 for a filter)
 
@@ -17,7 +20,8 @@ bool excited                        # excitation above its configured threshold
 
 # Counters since start-up.
 uint64 ticks                        # estimator ticks run
-uint64 skipped_ticks                # ticks skipped because a solve overran its slot
+uint64 skipped_ticks                # sample times never estimated: the estimator fell more than
+                                    # 5 samples behind (slow solves), or an input was missing
 uint64 rejected_inputs              # input messages rejected (NaN/Inf, out of order, too old)
 uint64 dropped_inputs               # input messages dropped (buffer overflow)
 uint64 solver_failures              # solves that returned a failure

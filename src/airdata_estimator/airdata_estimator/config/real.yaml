@@ -5,8 +5,17 @@
 # typical of a u-blox GNSS, a MEMS IMU on a vibrating airframe and an uncalibrated pitot),
 # not fitted to a flight: on your aircraft, put your sensors' figures here.
 # Chosen among 14 variants on realistic flights with seeds 1 and 2 (reported: seeds 3-7):
-#  - noise variances = the sensor noise: GNSS velocity 0.08^2 (W u^b v^b w^b, R u^b), pitot
-#    0.15^2 (W u_r^m); f_z as the paper (1.0: lift-model error dominates the 0.3 m/s^2 noise);
+#  - measurement variances = the sensor noise: GNSS velocity 0.08^2 (R u^b); f_z as the paper
+#    (1.0: lift-model error dominates the 0.3 m/s^2 noise);
+#  - input-noise variances (W u^b v^b w^b, u_r^m) twice the sensors' (0.0128 = 2 x 0.08^2,
+#    0.045 = 2 x 0.15^2): the inputs also carry what the sensor figures leave out, the AHRS
+#    error turned into body velocity (V sigma_pitch = 18 x 0.0087 = 0.16 m/s on w^b) and the
+#    pitot's offset, which eq. 24 has no term for. Found by `./airdata tune-check` (its input_W*4
+#    variant beat the preset with 1x on every reported seed, alpha_aero 0.33 against 0.55 deg
+#    mean), then chosen on 5 other flights (seeds 20-24, never reported) among 1x, 2x, 4x and an
+#    AHRS-derived per-axis split: 2x was better than 1x on both alpha_aero (0.503 against 0.555
+#    deg mean) and airspeed (0.335 against 0.356 m/s); 4x and the split gained alpha_aero
+#    (0.477, 0.446) but lost airspeed (0.363, 0.491);
 #  - gamma free: P0 0.01 (sigma 0.1 around 1), Q 1e-10 per tick (the paper: 1e-8 and 1e-21,
 #    i.e. gamma known; a real pitot reads 10-20 % off);
 #  - gnss_velocity_latency 0.1 s (the receiver's): without it the 0.1 s lag of the vertical
@@ -30,7 +39,10 @@
 #    against a mean vertical wind (alpha_aero 2.1 instead of 1.2 deg on seed 1).
 # Vector orders: x = (u_t, v_t, w_t) NED; p = (u_s, v_s, w_s, K*C_L0, K*C_Lalpha, gamma);
 # measurements (f_z, u^b); W = (3 turbulence process noises, input noise on u^b, v^b, w^b, u_r^m).
-solver: fast
+# solver as default.yaml (two Gauss-Newton steps per tick); on the ALFA flight the same wind
+# as "fast" to 0.01 m/s RMS, on realistic simulated flights within noise of it.
+solver: rti
+rti_iterations: 2
 rate: 10.0
 window: 20
 collocation_degree: 5
@@ -44,7 +56,7 @@ Q: [1.0e-1, 1.0e-1, 1.0e-1, 1.0e-7, 1.0e-7, 1.0e-13, 1.0e-13, 1.0e-21, 1.0e-10]
 R_normal: [1.0, 0.0064]
 R_maneuver: [1.2, 0.0064]
 q_threshold: 0.2
-W: [1.0, 1.0, 1.0, 0.0064, 0.0064, 0.0064, 0.0225]
+W: [1.0, 1.0, 1.0, 0.0128, 0.0128, 0.0128, 0.045]   # twice the sensors' noise variances (see above)
 p_min: [-inf, -inf, -inf, -0.2, 0.0, 0.5]
 p_max: [inf, inf, inf, 0.5, 3.0, 2.0]
 kappa: -21.0

@@ -1,0 +1,84 @@
+"""The estimator node's end-to-end latency, for ``airdata bench``.
+
+``sim_node`` (paper scenario, seed 0, wind 6 m/s from 90 deg) publishes its sensors at
+10 Hz of simulation time, at ``rtf`` times real time (so 10 x rtf input messages per second
+per topic), and ``estimator_node`` (the default config) runs on them as ``ros2 run`` would,
+on a private ROS domain. From ``airdata/status``: per tick the node's latency (wall time
+from the input that completed the sample, or the timer tick that formed it, to the
+publication: ``EstimatorStatus.latency``), whether the tick was input-driven, and the
+skipped ticks; from ``airdata/air_data`` against ``truth/air_data``: the RMSE of the live
+estimates after ``skip`` seconds of flight.
+"""
+from __future__ import annotations
+
+import math
+import sys
+import time
+
+
+class NodeBenchError(Exception):
+    user_error = True
+
+
+def _t(msg) -> float:
+    return msg.header.stamp.sec + 1e-9 * msg.header.stamp.nanosec
+
+
+def measure(rtf: float, duration: float, skip: float) -> dict:
+    """Run sim_node at ``rtf`` x real time for ``duration`` s of flight; the latency row."""
+    import numpy as np
+    import rclpy
+
+    from airdata_msgs.msg import AirData, EstimatorStatus
+    from ros_processes import NodeProcesses, log_dir, private_domain
+
+    private_domain()
+    logdir = log_dir("bench")
+    status, est, truth = [], {}, {}
+    estimator = NodeProcesses([("airdata_estimator", "estimator_node", ["-p", "use_sim_time:=true"])], logdir)
+    sim = NodeProcesses([("uav_sim", "sim_node", ["-p", f"real_time_factor:={rtf}", "-p", "seed:=0",
+                                                  "-p", f"duration:={duration + 2.0}"])], logdir)
+    rclpy.init()
+    node = rclpy.create_node("airdata_bench")
+    node.create_subscription(EstimatorStatus, "airdata/status", status.append, 1000)
+    node.create_subscription(AirData, "airdata/air_data", lambda m: est.__setitem__(round(_t(m), 3), m), 1000)
+    node.create_subscription(AirData, "truth/air_data", lambda m: truth.__setitem__(round(_t(m), 3), m), 1000)
+    started = time.monotonic()
+    sys.stderr.write(f"bench: estimator_node on sim_node at {rtf:g}x real time, {duration:g} s of flight ...\n")
+    try:
+        estimator.start()  # the estimator first, so that the flight starts when it listens
+        while node.count_publishers("airdata/status") == 0:
+            rclpy.spin_once(node, timeout_sec=0.05)
+            if estimator.exited() or time.monotonic() - started > 60.0:
+                raise NodeBenchError(f"bench: estimator_node did not come up; see {logdir}")
+        sim.start()
+        while not (status and _t(status[-1]) >= duration - 0.5):
+            rclpy.spin_once(node, timeout_sec=0.05)
+            if estimator.exited() or sim.exited():
+                raise NodeBenchError(f"bench: a node exited early; see {logdir}")
+            if time.monotonic() - started > duration / rtf + 120.0:
+                raise NodeBenchError(f"bench: the node run did not finish; see {logdir}")
+        end = time.monotonic() + 0.5
+        while time.monotonic() < end:
+            rclpy.spin_once(node, timeout_sec=0.05)
+    finally:
+        sim.stop()
+        estimator.stop()
+        node.destroy_node()
+        rclpy.try_shutdown()
+    lat = np.array([1e3 * s.latency for s in status])
+    pairs = [(est[k], truth[k]) for k in est if k in truth and k >= skip]
+    err = {"alpha_aero": [e.alpha_aero - t.alpha_aero for e, t in pairs], "beta": [e.beta - t.beta for e, t in pairs],
+           "airspeed": [e.airspeed - t.airspeed for e, t in pairs]}
+    rms = {k: math.sqrt(float(np.mean(np.square(v)))) if v else math.nan for k, v in err.items()}
+    stamps = sorted(_t(s) for s in status)
+    return {"mode": "node", "window": 20, "real_time_factor": rtf, "input_rate_hz": 10.0 * rtf,
+            "median_ms": float(np.median(lat)), "p90_ms": float(np.percentile(lat, 90)),
+            "p99_ms": float(np.percentile(lat, 99)), "max_ms": float(np.max(lat)),
+            "rmse_alpha_aero_deg": math.degrees(rms["alpha_aero"]), "rmse_beta_deg": math.degrees(rms["beta"]),
+            "rmse_airspeed_mps": rms["airspeed"], "ticks": len(status),
+            "skipped_ticks": int(status[-1].skipped_ticks), "input_driven_share": float(np.mean([s.input_driven
+                                                                                                 for s in status])),
+            "missing_ticks": int(round((stamps[-1] - stamps[0]) / 0.1)) + 1 - len(stamps),
+            "solve_median_ms": float(np.median([1e3 * s.solve_time for s in status])),
+            "clean_exit": sim.clean() and estimator.clean()}

@@ -1,0 +1,74 @@
+"""Our nodes as child processes, as ``ros2 run`` starts them (the demo and the benchmark).
+
+``private_domain()`` confines ROS traffic to this machine on a ROS domain of its own;
+``NodeProcesses`` starts executables resolved through the ament index, logs each to
+``LOGDIR/<exe>.log`` and stops them with SIGINT (kill after 15 s), keeping the exit codes.
+"""
+from __future__ import annotations
+
+import os
+import pathlib
+import random
+import signal
+import subprocess
+
+from cmd_run import resolve_executable
+
+
+def private_domain() -> str:
+    """Set ROS_DOMAIN_ID (101-200, from the pid) and LOCALHOST discovery; returns the domain."""
+    domain = str(random.Random(os.getpid()).randint(101, 200))
+    os.environ.update(ROS_DOMAIN_ID=domain, ROS_AUTOMATIC_DISCOVERY_RANGE="LOCALHOST", PYTHONUNBUFFERED="1")
+    return domain
+
+
+def log_dir(name: str) -> pathlib.Path:
+    path = pathlib.Path(os.environ.get("AIRDATA_ROOT", ".")) / "log" / name
+    path.mkdir(parents=True, exist_ok=True)
+    return path
+
+
+class NodeProcesses:
+    """``with NodeProcesses([(package, executable, [ros args...]), ...], logdir) as nodes:``
+    (or ``start()`` ... ``stop()``)."""
+
+    def __init__(self, specs, logdir: pathlib.Path):
+        self.specs, self.logdir = specs, logdir
+        self.procs: list = []
+        self.codes: list[tuple[str, object]] = []
+
+    def __enter__(self) -> "NodeProcesses":
+        return self.start()
+
+    def __exit__(self, *exc) -> None:
+        self.stop()
+
+    def start(self) -> "NodeProcesses":
+        for pkg, exe, params in self.specs:
+            out = open(self.logdir / f"{exe}.log", "w")
+            self.procs.append((exe, subprocess.Popen([str(resolve_executable(pkg, exe)), "--ros-args", *params],
+                                                     stdout=out, stderr=subprocess.STDOUT), out))
+        return self
+
+    def exited(self) -> bool:
+        """Has any of them exited already?"""
+        return any(p.poll() is not None for _, p, _ in self.procs)
+
+    def stop(self) -> None:
+        """SIGINT to each, then wait (kill after 15 s); the exit codes go to ``codes``."""
+        for _, p, _ in self.procs:
+            if p.poll() is None:
+                p.send_signal(signal.SIGINT)
+        for name, p, out in self.procs:
+            try:
+                self.codes.append((name, p.wait(15)))
+            except subprocess.TimeoutExpired:
+                p.kill()
+                self.codes.append((name, "killed"))
+            out.close()
+
+    def clean(self) -> bool:
+        return all(c == 0 for _, c in self.codes)
+
+    def summary(self) -> str:
+        return ", ".join(f"{n} {c}" for n, c in self.codes)
