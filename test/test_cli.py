@@ -205,8 +205,8 @@ ALFA = ROOT.parent / "shared" / "data" / "alfa"
 @pytest.mark.skipif(not ALFA.is_dir(), reason="../shared/data/alfa is not beside this checkout")
 def test_real_flight_import_estimate_and_compare_with_ardupilot(tmp_path):
     """The ALFA flight end to end with the real-sensor preset: never NaN, and the wind within
-    1.5 m/s RMS per axis of ArduPilot's own estimate after the first minute (measured 0.9 and
-    0.9 m/s on 2026-12-12); plots written."""
+    1.5 m/s RMS per axis of ArduPilot's own estimate after the first minute (measured 0.82 and
+    0.81 m/s on 2026-12-12); plots written."""
     flight, est, out = tmp_path / "alfa.csv", tmp_path / "est.csv", tmp_path / "cmp.json"
     assert airdata("import", "alfa", str(ALFA), "--out", str(flight)).returncode == 0
     r = airdata("estimate", str(flight), "--config", "real", "--out", str(est))
