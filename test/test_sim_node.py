@@ -16,7 +16,7 @@ def _stamp(msg) -> float:
 
 def test_sim_node_topics_rate_clock_and_shutdown(launch, ros):
     from geometry_msgs.msg import PointStamped, QuaternionStamped, TwistStamped
-    from rclpy.qos import qos_profile_sensor_data
+    from rclpy.qos import QoSProfile, ReliabilityPolicy
     from rosgraph_msgs.msg import Clock
     from sensor_msgs.msg import FluidPressure, Imu
     from std_msgs.msg import Float64MultiArray
@@ -33,7 +33,9 @@ def test_sim_node_topics_rate_clock_and_shutdown(launch, ros):
         "truth/air_data": (AirData, "map"),
         "truth/aero_coefficients": (AeroCoefficients, ""),
     }
-    received = {name: ros.subscribe(name, t, qos_profile_sensor_data) for name, (t, _) in topics.items()}
+    # best effort as the publisher, but a deep queue: this test's executor must not drop a message
+    deep = QoSProfile(depth=200, reliability=ReliabilityPolicy.BEST_EFFORT)
+    received = {name: ros.subscribe(name, t, deep) for name, (t, _) in topics.items()}
     clock: list = []
     ros.node.create_subscription(Clock, "/clock", lambda m: clock.append((time.monotonic(), m)), 10)
 
@@ -77,6 +79,33 @@ def test_sim_node_topics_rate_clock_and_shutdown(launch, ros):
 
 def _clock_s(msg) -> float:
     return msg.clock.sec + 1e-9 * msg.clock.nanosec
+
+
+def test_sim_node_waits_for_its_subscribers(launch, ros):
+    """wait_for_subscribers:=2 holds the flight at t = 0 while /clock and each sensor topic
+    have one subscriber (this test's), and flies from the start once they have two."""
+    from geometry_msgs.msg import PointStamped, QuaternionStamped, TwistStamped
+    from rclpy.qos import qos_profile_sensor_data
+    from rosgraph_msgs.msg import Clock
+    from sensor_msgs.msg import FluidPressure, Imu
+
+    types = {"imu": Imu, "attitude": QuaternionStamped, "gnss/velocity": TwistStamped,
+             "pitot/differential_pressure": FluidPressure, "altitude": PointStamped, "/clock": Clock}
+    imu = ros.subscribe("imu", Imu, qos_profile_sensor_data)
+    for name, t in types.items():
+        if name != "imu":
+            ros.subscribe(name, t, qos_profile_sensor_data if name != "/clock" else 10)
+    proc = launch.run("uav_sim", "sim_node", "--ros-args", "-p", "real_time_factor:=10.0",
+                      "-p", "wait_for_subscribers:=2")
+    ros.wait_for_node("sim_node")
+    ros.spin_for(3.0)
+    assert imu == [], "flew before its subscribers were there"
+    for name, t in types.items():
+        ros.subscribe(name, t, qos_profile_sensor_data if name != "/clock" else 10)
+    ros.spin_until(lambda: len(imu) >= 5, timeout=30.0, what="imu messages once there are two subscribers")
+    launch.shutdown()
+    proc.assert_clean_exit()
+    assert _stamp(imu[0]) == pytest.approx(0.1, abs=1e-6)  # the whole flight, from its first sample
 
 
 def test_sim_node_bad_parameter_is_one_line_and_exit_2(launch):

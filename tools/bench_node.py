@@ -37,7 +37,8 @@ def measure(rtf: float, duration: float, skip: float) -> dict:
     status, est, truth = [], {}, {}
     estimator = NodeProcesses([("airdata_estimator", "estimator_node", ["-p", "use_sim_time:=true"])], logdir)
     sim = NodeProcesses([("uav_sim", "sim_node", ["-p", f"real_time_factor:={rtf}", "-p", "seed:=0",
-                                                  "-p", f"duration:={duration + 2.0}"])], logdir)
+                                                  "-p", f"duration:={duration + 2.0}",
+                                                  "-p", "wait_for_subscribers:=1"])], logdir)
     rclpy.init()
     node = rclpy.create_node("airdata_bench")
     node.create_subscription(EstimatorStatus, "airdata/status", status.append, 1000)
@@ -47,7 +48,7 @@ def measure(rtf: float, duration: float, skip: float) -> dict:
     sys.stderr.write(f"bench: estimator_node on sim_node at {rtf:g}x real time, {duration:g} s of flight ...\n")
     try:
         estimator.start()  # the estimator first, so that the flight starts when it listens
-        while node.count_publishers("airdata/status") == 0:
+        while node.count_publishers("airdata/status") == 0 or node.count_subscribers("imu") == 0:
             rclpy.spin_once(node, timeout_sec=0.05)
             if estimator.exited() or time.monotonic() - started > 60.0:
                 raise NodeBenchError(f"bench: estimator_node did not come up; see {logdir}")
@@ -80,5 +81,6 @@ def measure(rtf: float, duration: float, skip: float) -> dict:
             "skipped_ticks": int(status[-1].skipped_ticks), "input_driven_share": float(np.mean([s.input_driven
                                                                                                  for s in status])),
             "missing_ticks": int(round((stamps[-1] - stamps[0]) / 0.1)) + 1 - len(stamps),
+            "first_estimate_s": stamps[0],  # flight time lost while the two processes found each other
             "solve_median_ms": float(np.median([1e3 * s.solve_time for s in status])),
             "clean_exit": sim.clean() and estimator.clean()}

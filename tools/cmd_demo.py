@@ -56,6 +56,7 @@ def main(args: argparse.Namespace) -> int:
     logdir = log_dir("demo")
     nodes = NodeProcesses([
         ("uav_sim", "sim_node", ["-p", f"real_time_factor:={args.rtf}", "-p", f"seed:={args.seed}",
+                                 "-p", "wait_for_subscribers:=1",
                                  "-p", f"duration:={args.duration + 2.0}"]),
         ("airdata_estimator", "estimator_node", ["-p", "use_sim_time:=true", "-p", f"estimator:={args.estimator}"]),
     ], logdir).start()

@@ -68,6 +68,7 @@ class SimNode(Node):
         p("pitot_scale", 0.0)  # true pitot scale gamma: reading = u_r / gamma; <= 0: the preset's (paper: 1)
         p("air_density", -1.0)  # kg/m^3 for the pitot's differential pressure; < 0: the airframe's
         p("shutdown_at_end", False)  # exit when the duration is reached (else idle)
+        p("wait_for_subscribers", 0)  # start the flight only when /clock and every sensor topic have this many
         g = lambda name: self.get_parameter(name).value  # noqa: E731
 
         scenario = get_scenario(g("scenario"))
@@ -81,6 +82,7 @@ class SimNode(Node):
         self.duration = scenario.duration if g("duration") < 0.0 else g("duration")
         self.rho = g("air_density") if g("air_density") > 0.0 else self.airframe.environment.rho
         self.shutdown_at_end = g("shutdown_at_end")
+        self.wait_for = int(g("wait_for_subscribers"))
         rtf = float(g("real_time_factor"))
         if rtf <= 0.0 or rate <= 0.0:
             raise ValueError("real_time_factor and rate must be positive")
@@ -102,6 +104,12 @@ class SimNode(Node):
             f"real-time factor {rtf:g}, wind {g('wind_speed'):g} m/s from {g('wind_from_deg'):g} deg, W6 {w6:g}")
 
     def _tick(self) -> None:
+        if self.wait_for > 0:  # e.g. an estimator started beside it: fly once it listens
+            pubs = (self.pub_clock, self.pub_imu, self.pub_att, self.pub_vel, self.pub_pitot, self.pub_alt)
+            if any(pub.get_subscription_count() < self.wait_for for pub in pubs):
+                return
+            self.wait_for = 0
+            self.get_logger().info("sim_node: subscribers present, the flight starts")
         if self.sim.t >= self.duration - 1e-9:
             self.timer.cancel()
             self.get_logger().info(f"sim_node: mission complete at t = {self.sim.t:.1f} s")
