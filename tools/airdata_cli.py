@@ -43,7 +43,7 @@ COMMANDS: dict[str, tuple[str, str]] = {
     "reproduce-realistic": ("cmd_reproduce_realistic",
                             "realistic sensors: accuracy over 5 seeds, pitot faults, false alarms (about 7 minutes)"),
     "tune-check": ("cmd_tune_check", "a preset against the best tuning of 18 variants on flights it never saw "
-                                     "(realistic sensors, 5 seeds; about an hour)"),
+                                     "(realistic sensors, 5 seeds; about 20 minutes)"),
 }
 
 
