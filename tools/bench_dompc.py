@@ -39,14 +39,15 @@ def _import_do_mpc():
     return do_mpc
 
 
-def run(inputs, truth, window: int, skip: float) -> dict:
-    """Replay the benchmark's samples through do-mpc's MHE; the bench row (mode ``do-mpc``)."""
+def run(inputs, window: int):
+    """Replay the benchmark's samples through do-mpc's MHE: (estimate rows of every tick, and
+    per valid tick the IPOPT time (ms), the make_step time (ms) and the iterations, and the
+    number of failed solves), as ``cmd_bench.bench_row`` takes them."""
     import numpy as np
     from tqdm import tqdm
 
     from airdata_estimator import model as m
-    from airdata_estimator.evaluation import evaluate
-    from airdata_estimator.samples import COLUMNS, SolverInfo, input_vector, make_estimate
+    from airdata_estimator.samples import SolverInfo, input_vector, make_estimate
     from airdata_estimator.settings import load_settings
 
     do_mpc = _import_do_mpc()
@@ -113,14 +114,4 @@ def run(inputs, truth, window: int, skip: float) -> dict:
             ipopt_ms.append(1e3 * float(stats.get("t_wall_total", np.nan)))
             iterations.append(info.iterations)
             failed += not ok
-    table = np.array(rows)
-    ev = evaluate({c: table[:, i] for i, c in enumerate(COLUMNS)}, truth, skip)
-    q = np.percentile(ipopt_ms, [50, 90, 99, 100])  # solve = the NLP solver call, as in our rows
-    return {"mode": "do-mpc", "window": window, "median_ms": float(q[0]), "p90_ms": float(q[1]),
-            "p99_ms": float(q[2]), "max_ms": float(q[3]),
-            "rmse_alpha_aero_deg": ev.rmse["alpha_aero_deg"], "rmse_beta_deg": ev.rmse["beta_deg"],
-            "rmse_airspeed_mps": ev.rmse["airspeed_mps"], "tick_median_ms": float(np.median(step_ms)),
-            "tick_p99_ms": float(np.percentile(step_ms, 99)), "iterations_mean": float(np.mean(iterations)),
-            "failed_solves": failed, "ticks": len(step_ms),
-            "baseline_alpha_deg": ev.baselines["alpha_aero_deg"], "baseline_beta_deg": ev.baselines["beta_deg"],
-            "baseline_airspeed_mps": ev.baselines["airspeed_mps"]}
+    return rows, ipopt_ms, step_ms, iterations, failed

@@ -8,6 +8,11 @@ from the input that completed the sample, or the timer tick that formed it, to t
 publication: ``EstimatorStatus.latency``), whether the tick was input-driven, and the
 skipped ticks; from ``airdata/air_data`` against ``truth/air_data``: the RMSE of the live
 estimates after ``skip`` seconds of flight.
+
+The simulator holds its flight until the estimator's subscriptions are matched
+(``wait_for_subscribers``); even so, in some runs the first estimate comes only 2-3 s of wall
+time later (up to 30 s of flight at 10x; cause not found), so the rows report
+``first_estimate_s`` and count gaps only after it.
 """
 from __future__ import annotations
 
@@ -20,25 +25,22 @@ class NodeBenchError(Exception):
     user_error = True
 
 
-def _t(msg) -> float:
-    return msg.header.stamp.sec + 1e-9 * msg.header.stamp.nanosec
-
-
 def measure(rtf: float, duration: float, skip: float) -> dict:
     """Run sim_node at ``rtf`` x real time for ``duration`` s of flight; the latency row."""
     import numpy as np
     import rclpy
 
     from airdata_msgs.msg import AirData, EstimatorStatus
-    from ros_processes import NodeProcesses, log_dir, private_domain
+    from ros_processes import NodeProcesses, log_dir, private_domain, stamp_seconds as _t
 
     private_domain()
     logdir = log_dir("bench")
     status, est, truth = [], {}, {}
-    estimator = NodeProcesses([("airdata_estimator", "estimator_node", ["-p", "use_sim_time:=true"])], logdir)
-    sim = NodeProcesses([("uav_sim", "sim_node", ["-p", f"real_time_factor:={rtf}", "-p", "seed:=0",
-                                                  "-p", f"duration:={duration + 2.0}",
-                                                  "-p", "wait_for_subscribers:=1"])], logdir)
+    nodes = NodeProcesses([  # the flight starts when the estimator listens (wait_for_subscribers)
+        ("uav_sim", "sim_node", ["-p", f"real_time_factor:={rtf}", "-p", "seed:=0",
+                                 "-p", f"duration:={duration + 2.0}", "-p", "wait_for_subscribers:=1"]),
+        ("airdata_estimator", "estimator_node", ["-p", "use_sim_time:=true"]),
+    ], logdir)
     rclpy.init()
     node = rclpy.create_node("airdata_bench")
     node.create_subscription(EstimatorStatus, "airdata/status", status.append, 1000)
@@ -47,15 +49,10 @@ def measure(rtf: float, duration: float, skip: float) -> dict:
     started = time.monotonic()
     sys.stderr.write(f"bench: estimator_node on sim_node at {rtf:g}x real time, {duration:g} s of flight ...\n")
     try:
-        estimator.start()  # the estimator first, so that the flight starts when it listens
-        while node.count_publishers("airdata/status") == 0 or node.count_subscribers("imu") == 0:
-            rclpy.spin_once(node, timeout_sec=0.05)
-            if estimator.exited() or time.monotonic() - started > 60.0:
-                raise NodeBenchError(f"bench: estimator_node did not come up; see {logdir}")
-        sim.start()
+        nodes.start()
         while not (status and _t(status[-1]) >= duration - 0.5):
             rclpy.spin_once(node, timeout_sec=0.05)
-            if estimator.exited() or sim.exited():
+            if nodes.exited():
                 raise NodeBenchError(f"bench: a node exited early; see {logdir}")
             if time.monotonic() - started > duration / rtf + 120.0:
                 raise NodeBenchError(f"bench: the node run did not finish; see {logdir}")
@@ -63,8 +60,7 @@ def measure(rtf: float, duration: float, skip: float) -> dict:
         while time.monotonic() < end:
             rclpy.spin_once(node, timeout_sec=0.05)
     finally:
-        sim.stop()
-        estimator.stop()
+        nodes.stop()
         node.destroy_node()
         rclpy.try_shutdown()
     lat = np.array([1e3 * s.latency for s in status])
@@ -81,6 +77,6 @@ def measure(rtf: float, duration: float, skip: float) -> dict:
             "skipped_ticks": int(status[-1].skipped_ticks), "input_driven_share": float(np.mean([s.input_driven
                                                                                                  for s in status])),
             "missing_ticks": int(round((stamps[-1] - stamps[0]) / 0.1)) + 1 - len(stamps),
-            "first_estimate_s": stamps[0],  # flight time lost while the two processes found each other
+            "first_estimate_s": stamps[0],  # flight time gone before the first estimate (see the note below)
             "solve_median_ms": float(np.median([1e3 * s.solve_time for s in status])),
-            "clean_exit": sim.clean() and estimator.clean()}
+            "clean_exit": nodes.clean()}

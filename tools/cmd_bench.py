@@ -90,12 +90,9 @@ def _percentiles(values_ms):
 
 def run_one(mode: str, window: int | None, inputs, truth, skip: float) -> dict:
     """Replay ``inputs`` (estimator Samples) through one mode; timing, iterations and accuracy."""
-    import numpy as np
     from tqdm import tqdm
 
     from airdata_estimator.estimators import make_estimator
-    from airdata_estimator.evaluation import evaluate
-    from airdata_estimator.samples import COLUMNS
     from airdata_estimator.settings import load_settings
 
     if mode == "ekf":
@@ -114,16 +111,27 @@ def run_one(mode: str, window: int | None, inputs, truth, skip: float) -> dict:
             tick_ms.append(1e3 * elapsed)
             iterations.append(est.solver.iterations)
             failed += not est.solver.success
+    return bench_row(mode, window, rows, solve_ms, tick_ms, iterations, failed, truth, skip)
+
+
+def bench_row(mode: str, window: int | None, rows, solve_ms, tick_ms, iterations, failed: int, truth,
+              skip: float) -> dict:
+    """One row of the table from a replay: ``rows`` the estimates (``Estimate.row()``, every
+    tick), the others per valid tick (ms; solve = the NLP solver call, tick = the whole step)."""
+    import numpy as np
+
+    from airdata_estimator.evaluation import evaluate
+    from airdata_estimator.samples import COLUMNS
+
     table = np.array(rows)
     ev = evaluate({c: table[:, i] for i, c in enumerate(COLUMNS)}, truth, skip)
-    row = {"mode": mode, "window": window, **_percentiles(solve_ms),
-           "rmse_alpha_aero_deg": ev.rmse["alpha_aero_deg"], "rmse_beta_deg": ev.rmse["beta_deg"],
-           "rmse_airspeed_mps": ev.rmse["airspeed_mps"],
-           "tick_median_ms": float(np.median(tick_ms)), "tick_p99_ms": float(np.percentile(tick_ms, 99)),
-           "iterations_mean": float(np.mean(iterations)), "failed_solves": failed, "ticks": len(solve_ms),
-           "baseline_alpha_deg": ev.baselines["alpha_aero_deg"], "baseline_beta_deg": ev.baselines["beta_deg"],
-           "baseline_airspeed_mps": ev.baselines["airspeed_mps"]}
-    return row
+    return {"mode": mode, "window": window, **_percentiles(solve_ms),
+            "rmse_alpha_aero_deg": ev.rmse["alpha_aero_deg"], "rmse_beta_deg": ev.rmse["beta_deg"],
+            "rmse_airspeed_mps": ev.rmse["airspeed_mps"],
+            "tick_median_ms": float(np.median(tick_ms)), "tick_p99_ms": float(np.percentile(tick_ms, 99)),
+            "iterations_mean": float(np.mean(iterations)), "failed_solves": failed, "ticks": len(solve_ms),
+            "baseline_alpha_deg": ev.baselines["alpha_aero_deg"], "baseline_beta_deg": ev.baselines["beta_deg"],
+            "baseline_airspeed_mps": ev.baselines["airspeed_mps"]}
 
 
 def format_rows(rows: list[dict]) -> str:
@@ -233,7 +241,7 @@ def main(args: argparse.Namespace) -> int:
         for window in ([None] if mode == "ekf" else windows):
             if mode == "do-mpc":
                 import bench_dompc
-                rows.append(bench_dompc.run(inputs, truth, window, skip))
+                rows.append(bench_row(mode, window, *bench_dompc.run(inputs, window), truth, skip))
             else:
                 rows.append(run_one(mode, window, inputs, truth, skip))
             r = rows[-1]

@@ -14,7 +14,7 @@ import math
 import pathlib
 import time
 
-from ros_processes import NodeProcesses, log_dir, private_domain
+from ros_processes import NodeProcesses, log_dir, private_domain, stamp_seconds as _t
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -28,10 +28,6 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 class DemoError(Exception):
     user_error = True
-
-
-def _t(msg) -> float:
-    return msg.header.stamp.sec + 1e-9 * msg.header.stamp.nanosec
 
 
 def main(args: argparse.Namespace) -> int:

@@ -1,10 +1,12 @@
 """``airdata tune-check``: is a preset within 20 % of the best tuning on flights it never saw?
 
-The real-sensor preset (``--config real``) was chosen on realistic flights with seeds 1
-and 2. This command flies the reported seeds (default 3-7; the flights of
+The real-sensor preset (``--config real``) was chosen on realistic flights with seeds 1-2
+and 20-24 (real.yaml). This command flies the reported seeds (default 3-7; the flights of
 ``reproduce-realistic``), estimates each with the preset and with every variant of
-``VARIANTS`` (each knob of the preset's tuning moved by a factor 4 down and up, one at a
-time: the neighbourhood a user tuning by hand would try), and compares, per seed and per
+``VARIANTS`` (each knob of the preset's tuning moved down and up, one at a time, by a factor
+4 for variances and weights, 100 for the process noise Q, and the zero-mean turbulence time
+constant to 30 and 120 s: the neighbourhood a user tuning by hand would try), and compares,
+per seed and per
 metric (alpha_aero, airspeed, RMSE after ``--skip`` s):
 
 - "best per flight": the best of all variants on that very seed (an oracle that tunes to
@@ -50,17 +52,11 @@ def _arrival(factor: float):
     return change
 
 
-def _fz(factor: float):
+def _measurement_variance(index: int, factor: float):
+    """R_normal and R_maneuver entry ``index`` (0: f_z, 1: u^b) times ``factor``."""
     def change(s):
-        return {"R_normal": (s.R_normal[0] * factor, s.R_normal[1]),
-                "R_maneuver": (s.R_maneuver[0] * factor, s.R_maneuver[1])}
-    return change
-
-
-def _ub(factor: float):
-    def change(s):
-        return {"R_normal": (s.R_normal[0], s.R_normal[1] * factor),
-                "R_maneuver": (s.R_maneuver[0], s.R_maneuver[1] * factor)}
+        return {name: tuple(v * factor if i == index else v for i, v in enumerate(getattr(s, name)))
+                for name in ("R_normal", "R_maneuver")}
     return change
 
 
@@ -68,8 +64,8 @@ def _ub(factor: float):
 # u_r^m); Q/P0 = (3 turbulence, 3 steady wind, K*C_L0, K*C_Lalpha, gamma).
 VARIANTS = {
     "preset": lambda s: {},
-    "fz_var/4": _fz(0.25), "fz_var*4": _fz(4.0),
-    "ub_var/4": _ub(0.25), "ub_var*4": _ub(4.0),
+    "fz_var/4": _measurement_variance(0, 0.25), "fz_var*4": _measurement_variance(0, 4.0),
+    "ub_var/4": _measurement_variance(1, 0.25), "ub_var*4": _measurement_variance(1, 4.0),
     "turb_W/4": _scaled("W", (0, 1, 2), 0.25), "turb_W*4": _scaled("W", (0, 1, 2), 4.0),
     "input_W/4": _scaled("W", (3, 4, 5, 6), 0.25), "input_W*4": _scaled("W", (3, 4, 5, 6), 4.0),
     "arrival_c/4": _arrival(0.25), "arrival_c*4": _arrival(4.0),
@@ -83,7 +79,7 @@ VARIANTS = {
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--config", default="real", help="the preset to check (default real)")
     parser.add_argument("--seeds", type=int, default=5, help="flights (default 5)")
-    parser.add_argument("--first-seed", type=int, default=3, help="first seed (default 3; 1-2 chose real)")
+    parser.add_argument("--first-seed", type=int, default=3, help="first seed (default 3; 1-2 and 20-24 chose real)")
     parser.add_argument("--duration", type=float, default=700.0, help="flight length, s (default 700)")
     parser.add_argument("--skip", type=float, default=100.0)
     parser.add_argument("--variants", help=f"comma-separated subset of: {', '.join(VARIANTS)}")

@@ -1,7 +1,7 @@
 """Our nodes as child processes, as ``ros2 run`` starts them (the demo and the benchmark).
 
 ``private_domain()`` confines ROS traffic to this machine on a ROS domain of its own;
-``NodeProcesses`` starts executables resolved through the ament index, logs each to
+``stamp_seconds`` reads a header stamp; ``NodeProcesses`` starts executables resolved through the ament index, logs each to
 ``LOGDIR/<exe>.log`` and stops them with SIGINT (kill after 15 s), keeping the exit codes.
 """
 from __future__ import annotations
@@ -20,6 +20,11 @@ def private_domain() -> str:
     domain = str(random.Random(os.getpid()).randint(101, 200))
     os.environ.update(ROS_DOMAIN_ID=domain, ROS_AUTOMATIC_DISCOVERY_RANGE="LOCALHOST", PYTHONUNBUFFERED="1")
     return domain
+
+
+def stamp_seconds(msg) -> float:
+    """A stamped message's ``header.stamp`` in seconds."""
+    return msg.header.stamp.sec + 1e-9 * msg.header.stamp.nanosec
 
 
 def log_dir(name: str) -> pathlib.Path:

@@ -12,10 +12,11 @@ a timer on the node clock (simulation time with ``use_sim_time``) is the fallbac
 ``tick time - input_delay`` from whatever is there (late, slow or stale inputs; a tick
 whose timer fired late also forms the sample times it missed, so the estimator's 10 Hz
 grid stays uniform). ``EstimatorStatus.latency`` is the wall time from the arrival of the
-input that completed a sample (or the timer tick) to its publication. A busy worker is never queued behind: its pending sample
-times are formed together once it is free, at most 5 (half a second); older ones are given
-up and counted (``EstimatorStatus.skipped_ticks``, with the times whose inputs never
-came), so the executor is never blocked by a solve and the estimator never falls behind.
+input that completed a sample (or the timer tick) to its publication. A busy worker is
+never queued behind: its pending sample times are formed together once it is free, at
+most 5 (half a second); older ones are given up and counted (``EstimatorStatus.skipped_ticks``,
+with the times whose inputs never came), so the executor is never blocked by a solve and
+the estimator never falls behind.
 (A skipped time leaves a gap the estimator's fixed-step model does not know of; at our
 solve times, about 3 ms of a 100 ms tick, it does not happen.)
 

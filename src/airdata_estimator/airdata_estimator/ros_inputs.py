@@ -159,13 +159,16 @@ class SampleAssembler:
         since = last if math.isfinite(last) else (t if self._first_t is None else self._first_t)
         return t - since >= self.pitot_timeout
 
+    def _stamp_for(self, role: str, t: float) -> float:
+        """The stamp a role's message for sample time t carries: the GNSS velocity t + latency."""
+        return t + self.gnss_latency if role == "gnss_velocity" else t
+
     def ready(self, t: float) -> bool:
         """Every role has a message stamped at or after t (the GNSS velocity: t + latency), so
         ``sample(t)`` interpolates and no later message can change it; a gone pitot does not
         hold it up. What lets the node run a tick as soon as its last input arrives."""
         for role, buf in self.buffers.items():
-            need = t + self.gnss_latency if role == "gnss_velocity" else t
-            if not buf.stats.last_stamp >= need and not (role == "pitot" and self._pitot_gone(t)):
+            if not buf.stats.last_stamp >= self._stamp_for(role, t) and not (role == "pitot" and self._pitot_gone(t)):
                 return False
         return True
 
@@ -179,7 +182,7 @@ class SampleAssembler:
             self._first_t = t
         values, missing = {}, []
         for role, buf in self.buffers.items():
-            v = buf.at(t + self.gnss_latency if role == "gnss_velocity" else t)
+            v = buf.at(self._stamp_for(role, t))
             if v is None:
                 missing.append(role)
             values[role] = v
