@@ -26,7 +26,13 @@ def test_estimator_node_on_the_simulator(launch, ros):
     diag = ros.subscribe("/diagnostics", DiagnosticArray)
     # 10x real time (the issue's >= 10x): 100 estimator ticks per wall second beside the
     # simulator and this test on 2 cores; the shipped solver (rti, 2 Gauss-Newton steps, about
-    # 3 ms a tick) keeps up, IPOPT to convergence (fast, about 8 ms) did not (README, bench)
+    # 1.5 ms a tick) keeps up (README, bench)
+    # the node's compiled functions are built here first if not cached (codegen.py: seconds of
+    # compiling; the simulator does not wait, and this test is about keeping up, not start-up)
+    from airdata_estimator.estimators import make_estimator
+    from airdata_estimator.settings import load_settings
+
+    make_estimator("mhe", load_settings("default"))
     sim = launch.run("uav_sim", "sim_node", "--ros-args", "-p", "real_time_factor:=10.0", "-p", "seed:=1")
     est = launch.run("airdata_estimator", "estimator_node", "--ros-args", "-p", "use_sim_time:=true")
     ros.spin_until(lambda: air and _t(air[-1]) >= 130.0, timeout=150.0, what="estimates up to 130 s of sim time")

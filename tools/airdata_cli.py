@@ -68,6 +68,19 @@ def build_parser(only: str | None = None) -> ArgumentParser:
     return parser
 
 
+def _show_library_messages() -> None:
+    """The estimator's own messages (e.g. "compiling ... once") on stderr, as airdata's."""
+    import logging
+
+    log = logging.getLogger("airdata_estimator")
+    if not log.handlers:
+        handler = logging.StreamHandler(sys.stderr)
+        handler.setFormatter(logging.Formatter("airdata: %(message)s"))
+        log.addHandler(handler)
+        log.setLevel(logging.INFO)
+        log.propagate = False
+
+
 def main(argv: list[str]) -> int:
     if argv[:1] == ["--check-command"]:
         name = argv[1] if len(argv) > 1 else ""
@@ -89,6 +102,7 @@ def main(argv: list[str]) -> int:
     if extra and not getattr(command, "PASS_ON_UNKNOWN_ARGS", False):
         parser.error(f"unrecognized arguments: {' '.join(extra)}")
     args.extra = extra
+    _show_library_messages()
     try:
         return int(command.main(args) or 0)
     except KeyboardInterrupt:

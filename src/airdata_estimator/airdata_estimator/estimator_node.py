@@ -46,6 +46,7 @@ from __future__ import annotations
 
 import collections
 import concurrent.futures
+import logging
 import math
 import sys
 import threading
@@ -99,6 +100,26 @@ def _to_time(t: float):
     return Time(sec=sec, nanosec=min(999_999_999, int(round((t - sec) * 1e9))))
 
 
+class _RosLogHandler(logging.Handler):
+    """The estimator core's Python log records (e.g. "compiling ... once") in the node's log."""
+
+    def __init__(self, logger):
+        super().__init__(logging.INFO)
+        self.ros_logger = logger
+
+    def emit(self, record: logging.LogRecord) -> None:
+        log = self.ros_logger.warn if record.levelno >= logging.WARNING else self.ros_logger.info
+        log(record.getMessage())
+
+
+def _forward_library_log(ros_logger) -> None:
+    log = logging.getLogger("airdata_estimator")
+    if not any(isinstance(h, _RosLogHandler) for h in log.handlers):
+        log.addHandler(_RosLogHandler(ros_logger))
+        log.setLevel(logging.INFO)
+        log.propagate = False
+
+
 class EstimatorNode(Node):
     def __init__(self) -> None:
         super().__init__("estimator_node")
@@ -132,6 +153,7 @@ class EstimatorNode(Node):
             if self.cfg[key] not in allowed:
                 raise ParameterError(f"parameter '{key}' must be one of {', '.join(allowed)}, not '{self.cfg[key]}'")
         settings = load_settings(g("config"), window=g("window") or None)
+        _forward_library_log(self.get_logger())
         self.settings = settings
         self.estimator_name = g("estimator")
         self.estimator = AirDataEstimator(self.estimator_name, settings)

@@ -25,7 +25,7 @@ import time
 import casadi as ca
 import numpy as np
 
-from . import model
+from . import codegen, model
 from .mhe_nlp import make_window_nlp, parameters
 from .samples import (Estimate, Sample, SolverInfo, fz_gate, input_vector, make_estimate, measurement_vector,
                       model_sample, rotation_nb)
@@ -74,6 +74,12 @@ class MHE:
         n_sigma = 2 * a.shape[0] + 1
         f = ca.Function("ukf_point", [a, u_prev, u_now, w6], [ca.vertcat(x_next, p_next), z])
         self._ukf_map = f.map(n_sigma)
+        if self.s.codegen:  # compiled like the NLP (codegen.py): the same numbers, ~8x faster
+            compiled, where = codegen.compiled_function(self._ukf_map)
+            if compiled is None:
+                codegen.LOG.warning("%s; the arrival-cost update runs interpreted", where)
+            else:
+                self._ukf_map = compiled
 
     # --- one tick ------------------------------------------------------------------------
     def excitation(self) -> float:

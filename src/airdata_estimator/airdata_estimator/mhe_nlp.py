@@ -15,9 +15,13 @@ minimiser; they differ in the variables and in the solver:
   and the newest sample's eta_u is carried into the last stage's state, because the HPIPM
   interface allows no controls there). The Hessian is the Gauss-Newton one (the cost is a
   sum of squares: 2 J^T W J, plus the exact quadratic arrival term), which changes the
-  path to the minimiser, never the minimiser. ``fast``: IPOPT to convergence. ``rti``: one
-  SQP step per tick (real-time iteration, Diehl et al. 2005) from the shifted previous
-  solution, the QP solved by HPIPM (Riccati-based interior point, Frison & Diehl 2020).
+  path to the minimiser, never the minimiser. Both are CasADi's sqpmethod from the shifted
+  previous solution with each QP solved by HPIPM (Riccati-based interior point, Frison &
+  Diehl 2020): ``fast`` iterates to convergence (KKT tolerances ``sqp_tol``: the same
+  minimiser as ``ipopt``, about 5 steps per tick); ``rti`` takes ``rti_iterations`` steps
+  per tick (1: the real-time iteration of Diehl et al. 2005, here with sqpmethod's line
+  search kept). With ``codegen`` (the default) the
+  NLP's functions run as compiled C (codegen.py; the same results, 3-6x faster per call).
 
 The input noise is also a variable at the newest sample (where eq. 25 sums it over the
 intervals only), so that every measurement is predicted from a corrected input.
@@ -27,7 +31,7 @@ from __future__ import annotations
 import casadi as ca
 import numpy as np
 
-from . import model
+from . import codegen, model
 from .collocation import legendre_collocation, linear_transition
 from .settings import Settings
 
@@ -132,17 +136,22 @@ class _WindowNLP:
 
     def shift(self, prev: np.ndarray) -> np.ndarray:
         """The warm start: the previous solution shifted by one sample, the last repeated."""
-        idx, w0 = self.layout.idx, np.zeros(self.layout.n)
-        L = self.L
-        for name, sl in idx.items():
-            kind, j = name.rstrip("0123456789"), name[len(name.rstrip("0123456789")):]
-            if not j:
-                w0[sl] = prev[sl]
-                continue
-            last = L if kind in ("x", "eu", "p") else L - 1
-            w0[sl] = prev[idx[f"{kind}{min(int(j) + 1, last)}"]]
+        w0 = prev[self._shift_index()]
         self._after_shift(w0)
         return np.clip(w0, self.lbw, self.ubw)
+
+    def _shift_index(self) -> np.ndarray:
+        """w0 = prev[index]: each stage's variables taken from the next stage (built once)."""
+        if getattr(self, "_shift_idx", None) is None:
+            idx, L = self.layout.idx, self.L
+            index = np.arange(self.layout.n)
+            for name, sl in idx.items():
+                kind, j = name.rstrip("0123456789"), name[len(name.rstrip("0123456789")):]
+                if j:
+                    last = L if kind in ("x", "eu", "p") else L - 1
+                    index[sl] = np.arange(self.layout.n)[idx[f"{kind}{min(int(j) + 1, last)}"]]
+            self._shift_idx = index
+        return self._shift_idx
 
     def _after_shift(self, w0: np.ndarray) -> None:
         pass
@@ -158,7 +167,10 @@ class _WindowNLP:
 
     def solve(self, w0: np.ndarray, par: np.ndarray):
         """-> (w, ok, status, iterations, cost)."""
-        sol = self.solver(x0=w0, p=par, lbx=self.lbw, ubx=self.ubw, lbg=0.0, ubg=0.0)
+        if getattr(self, "_bounds_dm", None) is None:  # converted once: numpy -> DM costs 30-50 us each
+            self._bounds_dm = (ca.DM(self.lbw), ca.DM(self.ubw))
+        sol = self.solver(x0=ca.DM(w0.tolist()), p=ca.DM(par.tolist()), lbx=self._bounds_dm[0],
+                          ubx=self._bounds_dm[1], lbg=0.0, ubg=0.0)
         stats = self.solver.stats()
         w = np.asarray(sol["x"]).ravel()
         status = str(stats["return_status"])
@@ -263,25 +275,37 @@ class EliminatedNLP(_WindowNLP):
         Jr = ca.jacobian(r, w)
         H = 2.0 * ca.mtimes(Jr.T, ca.mtimes(ca.diag(wr), Jr)) + ca.hessian(arrival, w)[0]
         lam_f, lam_g = ca.SX.sym("lam_f"), ca.SX.sym("lam_g", nlp["g"].shape[0])
-        if self.method == "fast":
-            hess = ca.Function("nlp_hess_l", [w, par, lam_f, lam_g], [ca.triu(lam_f * H)],
-                               ["x", "p", "lam_f", "lam_g"], ["triu_hess_gamma_x_x"])
-            self.solver = ca.nlpsol("mhe_fast", "ipopt", nlp, {**_ipopt_options(s), "hess_lag": hess})
+        hess = ca.Function("nlp_hess_l", [w, par, lam_f, lam_g], [lam_f * H],
+                           ["x", "p", "lam_f", "lam_g"], ["hess_gamma_x_x"])
+        qp = {"N": L, "nx": nx, "nu": nu, "ng": [0] * (L + 1), "inf": 1e4, "error_on_fail": False,
+              "hpipm": {"iter_max": 50, "warm_start": 0, "mode": "speed"}}
+        options = {"qpsol": "hpipm", "qpsol_options": qp, "print_header": False, "print_iteration": False,
+                   "print_status": False, "print_time": False, "error_on_fail": False, "calc_lam_p": False}
+        # Both keep sqpmethod's line search. Without it (full steps, as Diehl et al.'s RTI) the
+        # paper flight gave the same RMSEs 0.04 ms faster, but the live ALFA replay
+        # (test_alfa_replay, irregular real inputs) put the mean wind 14-46 deg off ArduPilot's
+        # in 4 runs, against 1-14 deg with it.
+        if self.method == "fast":  # to convergence (KKT tolerances: primal, dual)
+            options.update(max_iter=s.max_iter, tol_pr=s.sqp_tol, tol_du=s.sqp_tol)
         else:
-            hess = ca.Function("nlp_hess_l", [w, par, lam_f, lam_g], [lam_f * H],
-                               ["x", "p", "lam_f", "lam_g"], ["hess_gamma_x_x"])
-            qp = {"N": L, "nx": nx, "nu": nu, "ng": [0] * (L + 1), "inf": 1e4, "error_on_fail": False,
-                  "hpipm": {"iter_max": 50, "warm_start": 0, "mode": "speed"}}
-            self.solver = ca.nlpsol("mhe_rti", "sqpmethod", nlp, {
-                "qpsol": "hpipm", "qpsol_options": qp, "hess_lag": hess, "max_iter": s.rti_iterations,
-                "print_header": False, "print_iteration": False, "print_status": False, "print_time": False,
-                "error_on_fail": False, "calc_lam_p": False})
+            options.update(max_iter=s.rti_iterations)
+        solver = ca.nlpsol(f"mhe_{self.method}", "sqpmethod", nlp, {**options, "hess_lag": hess})
+        self.compiled = ""
+        if s.codegen:
+            compiled, where = codegen.compiled_nlpsol(solver, "sqpmethod", options)
+            if compiled is None:
+                codegen.LOG.warning("%s; the MHE's NLP runs interpreted (the same results, slower)", where)
+            else:
+                solver, self.compiled = compiled, where
+        self.solver = solver
         self._bounds()
 
     def _success(self, stats) -> bool:
-        if self.method == "rti":  # one step by design: "maximum iterations" is the normal end
+        if self.method == "rti":  # a fixed number of steps by design: "maximum iterations" is the normal end
             return stats["return_status"] in ("Maximum_Iterations_Exceeded", "Solve_Succeeded")
-        return bool(stats["success"])
+        # fast: converged, or no step left that changes the iterate (a Gauss-Newton SQP ends there
+        # when the dual tolerance sits below the cost's rounding)
+        return stats["return_status"] in ("Solve_Succeeded", "Search_Direction_Becomes_Too_Small")
 
 
 def make_window_nlp(settings: Settings) -> _WindowNLP:

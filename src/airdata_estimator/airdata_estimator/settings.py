@@ -59,8 +59,8 @@ class Settings:
     # How the NLP of each tick is solved (mhe.py, SOLVERS): "ipopt" = the paper's
     # formulation (collocation states as variables, exact Hessian) solved by IPOPT to
     # convergence; "fast" = the same NLP with the collocation states eliminated exactly and
-    # a Gauss-Newton Hessian, IPOPT to convergence (the same solution); "rti" = one
-    # Gauss-Newton SQP step per tick (real-time iteration) with the HPIPM QP solver.
+    # a Gauss-Newton Hessian, SQP with the HPIPM QP solver to convergence (the same solution);
+    # "rti" = ``rti_iterations`` of those SQP steps per tick (1: real-time iteration).
     solver: str = "ipopt"
     # A known pitch-rate lift term in eq. 1 (ours; the seed's eq. 1 neglects it):
     # f_z = -K Va_bar^2 (C_L0 + C_Lalpha alpha) - k_q Va q with k_q = K C_Lq c / 2
@@ -106,7 +106,14 @@ class Settings:
     # estimated: in the model it is the same as a constant alpha offset, which K*C_L0 absorbs).
     imu_pitch_offset: float = 0.0
     max_iter: int = 100  # NLP iterations per tick (ipopt, fast)
-    tol: float = 1e-8  # NLP tolerance (ipopt, fast)
+    tol: float = 1e-8  # IPOPT's tolerance (ipopt)
+    # fast: the SQP's primal and dual KKT tolerances (inf-norms; CasADi sqpmethod's defaults).
+    # 1e-6 and 1e-4 both give the ipopt RMSEs to 4 digits on the paper flight (5.0 / 3.7 steps).
+    sqp_tol: float = 1e-6
+    # fast, rti: run the NLP's functions as compiled C (codegen.py: the machine's C compiler,
+    # cached on disk; the first build of a window size takes a few seconds). Without a
+    # compiler the interpreted functions are used (a warning says so): the same results.
+    codegen: bool = True
     # Gauss-Newton SQP steps per tick of ``rti`` (1: real-time iteration as Diehl et al.; more
     # steps move it toward the converged solution of ``fast``, each costs one QP).
     rti_iterations: int = 1
@@ -139,6 +146,8 @@ class Settings:
             raise SettingsError("'pitot_fault_time' and 'pitot_monitor_start' must be non-negative")
         if self.rti_iterations < 1:
             raise SettingsError("'rti_iterations' must be at least 1")
+        if not self.sqp_tol > 0.0:
+            raise SettingsError("'sqp_tol' must be positive")
         if self.window < 1 or self.collocation_degree < 1:
             raise SettingsError("'window' and 'collocation_degree' must be at least 1")
         if self.turbulence_w6 != "auto":
@@ -188,6 +197,10 @@ def _value(name: str, hint, value, where: str):
                 raise SettingsError(f"{where}: '{name}' must be a list of numbers, found {v!r}")
             out.append(float(v))
         return tuple(out)
+    if hint is bool:
+        if not isinstance(value, bool):
+            raise SettingsError(f"{where}: '{name}' must be true or false")
+        return value
     if hint is int:
         if isinstance(value, bool) or not isinstance(value, int):
             raise SettingsError(f"{where}: '{name}' must be an integer")

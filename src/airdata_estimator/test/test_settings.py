@@ -1,7 +1,9 @@
+import dataclasses
+
 import pytest
 import yaml
 
-from airdata_estimator.settings import CONFIG_DIR, SettingsError, load_settings
+from airdata_estimator.settings import CONFIG_DIR, SettingsError, load_settings, settings_from_dict
 
 
 def test_presets_load_and_paper_is_the_paper():
@@ -61,9 +63,13 @@ def test_real_preset_and_the_new_settings_are_checked():
                                 ("pitot_fault_threshold", 0.0, "'pitot_fault_threshold' must be positive"),
                                 ("gnss_velocity_latency", 2.0, "'gnss_velocity_latency' must be in"),
                                 ("turbulence_mean_tau", -1.0, "'turbulence_mean_tau' must be non-negative"),
-                                ("rti_iterations", 0, "'rti_iterations' must be at least 1")]:
+                                ("rti_iterations", 0, "'rti_iterations' must be at least 1"),
+                                ("sqp_tol", 0.0, "'sqp_tol' must be positive")]:
         with pytest.raises(SettingsError, match=message):
             load_settings("default", **{key: value})
+    assert d.codegen is True and load_settings("paper").codegen is True
+    with pytest.raises(SettingsError, match="'codegen' must be true or false"):
+        settings_from_dict({**dataclasses.asdict(d), "codegen": 1})
 
 
 @pytest.mark.parametrize("name", ["mhe", "ekf"])

@@ -11,13 +11,14 @@
 # p = (u_s, v_s, w_s, K*C_L0, K*C_Lalpha, gamma); measurements (f_z, u^b);
 # W = (3 turbulence process noises, input noise on u^b, v^b, w^b, u_r^m).
 # The solver (settings.py, mhe_nlp.py): "rti" with rti_iterations 2 = the paper's NLP with
-# the collocation states eliminated exactly, two Gauss-Newton SQP steps per tick from the
-# shifted previous solution, each QP solved by HPIPM with the window's stage structure. On
-# the paper flight (seed 0, 400 s) its RMSEs are within 0.3 % of the converged solution
-# ("ipopt"/"fast": alpha_aero 0.185 vs 0.188 deg, beta 2.758 vs 2.756 deg, airspeed 0.0343
-# vs 0.0342 m/s) at about a third of fast's time; one step (rti_iterations 1) loses 5-17 %.
-# "fast" (IPOPT to convergence on the same NLP) stays selectable: `solver: fast` in a copy of
-# this file (`--config FILE`, or the node's `config` parameter).
+# the collocation states eliminated exactly, two Gauss-Newton SQP steps per tick from
+# the shifted previous solution, each QP solved by HPIPM with the window's stage structure,
+# the NLP's functions compiled (codegen: true). On the paper flight (seed 0, 400 s) its RMSEs
+# are within 0.3 % of the converged solution ("ipopt"/"fast": alpha_aero 0.185 vs 0.188 deg,
+# beta 2.758 vs 2.756 deg, airspeed 0.0343 vs 0.0342 m/s) at about half of fast's time; one
+# step (rti_iterations 1) loses 5-17 %. "fast" (the same SQP to convergence) stays
+# selectable: `solver: fast` in a copy of this file (`--config FILE`, or the node's `config`
+# parameter).
 solver: rti
 rti_iterations: 2
 rate: 10.0                 # Hz (seed V)
