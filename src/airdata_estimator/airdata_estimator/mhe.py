@@ -20,6 +20,7 @@ learnt while the pitot was healthy), GNSS and the turbulence model.
 from __future__ import annotations
 
 import collections
+import functools
 import time
 
 import casadi as ca
@@ -36,6 +37,39 @@ NX, NP, NU, NE, NZ = model.NX, model.NP, model.NU, model.NETA_U, model.NZ
 NO_INFORMATION = 1.0e6  # (m/s)^2: the input-noise variance of a missing pitot reading
 
 
+@functools.lru_cache(maxsize=8)
+def _built(settings: Settings):
+    """(window NLP, sigma-point map) for ``settings``, built once per process: a reset to the
+    prior (divergence, the node's clock jump) then costs no rebuild (about 0.7 s with the
+    compiled functions' C generation and hashing). Both are stateless between calls (the warm
+    start is passed in), and one MHE steps at a time (the node has one worker)."""
+    return make_window_nlp(settings), _ukf_map(settings)
+
+
+def _ukf_map(s: Settings) -> ca.Function:
+    """Eq. 35-37 for one sigma point, mapped over all 2 n_a + 1 of them."""
+    a = ca.SX.sym("a", NX + NP + NX + NP + NZ + NE)  # (x, p, q_x, q_p, r, eta_u)
+    u_prev = ca.SX.sym("u_prev", NU)
+    u_now = ca.SX.sym("u_now", NU)
+    w6 = ca.SX.sym("w6")
+    x, p = a[0:3], a[3:9]
+    qx, qp = a[9:12], a[12:18]
+    r, eu = a[18:20], a[20:24]
+    u1 = model.corrected_input(u_prev, eu)
+    x_next = x + s.dt * model.turbulence_rate(x, u1, p) + model.turbulence_noise(u1, p, qx, s.dt, w6)
+    p_next = p + qp
+    z = model.measurement(x_next, model.corrected_input(u_now, eu), p_next) + r
+    n_sigma = 2 * a.shape[0] + 1
+    f = ca.Function("ukf_point", [a, u_prev, u_now, w6], [ca.vertcat(x_next, p_next), z]).map(n_sigma)
+    if s.codegen:  # compiled like the NLP (codegen.py): the same numbers, ~8x faster
+        compiled, where = codegen.compiled_function(f)
+        if compiled is None:
+            codegen.LOG.warning("%s; the arrival-cost update runs interpreted", where)
+        else:
+            f = compiled
+    return f
+
+
 class MHE:
     """``step(sample) -> Estimate``, one NLP solve per tick."""
 
@@ -45,8 +79,7 @@ class MHE:
         self.s = settings
         self.L = settings.window
         self.dt = settings.dt
-        self.nlp = make_window_nlp(settings)
-        self._build_ukf_functions()
+        self.nlp, self._ukf_map = _built(settings)
         self.window: collections.deque = collections.deque(maxlen=self.L + 1)
         self.x_hat = np.array(settings.x0, float)
         self.p_hat = np.array(settings.p0, float)
@@ -57,29 +90,6 @@ class MHE:
         self._turb_mean: float | None = None  # mean body-x turbulence (turbulence_mean_tau)
         self._ur_mean = 0.0
         self.failures = 0
-
-    def _build_ukf_functions(self):
-        """Eq. 35-37 for one sigma point, mapped over all 2 n_a + 1 of them."""
-        a = ca.SX.sym("a", NX + NP + NX + NP + NZ + NE)  # (x, p, q_x, q_p, r, eta_u)
-        u_prev = ca.SX.sym("u_prev", NU)
-        u_now = ca.SX.sym("u_now", NU)
-        w6 = ca.SX.sym("w6")
-        x, p = a[0:3], a[3:9]
-        qx, qp = a[9:12], a[12:18]
-        r, eu = a[18:20], a[20:24]
-        u1 = model.corrected_input(u_prev, eu)
-        x_next = x + self.dt * model.turbulence_rate(x, u1, p) + model.turbulence_noise(u1, p, qx, self.dt, w6)
-        p_next = p + qp
-        z = model.measurement(x_next, model.corrected_input(u_now, eu), p_next) + r
-        n_sigma = 2 * a.shape[0] + 1
-        f = ca.Function("ukf_point", [a, u_prev, u_now, w6], [ca.vertcat(x_next, p_next), z])
-        self._ukf_map = f.map(n_sigma)
-        if self.s.codegen:  # compiled like the NLP (codegen.py): the same numbers, ~8x faster
-            compiled, where = codegen.compiled_function(self._ukf_map)
-            if compiled is None:
-                codegen.LOG.warning("%s; the arrival-cost update runs interpreted", where)
-            else:
-                self._ukf_map = compiled
 
     # --- one tick ------------------------------------------------------------------------
     def excitation(self) -> float:

@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 
 from airdata_estimator import codegen
+from airdata_estimator import mhe as mhe_module
 from airdata_estimator.mhe import MHE
 from airdata_estimator.samples import Sample
 from airdata_estimator.settings import load_settings
@@ -14,7 +15,9 @@ from airdata_estimator.settings import load_settings
 @pytest.fixture
 def cache(tmp_path, monkeypatch):
     monkeypatch.setenv("AIRDATA_CACHE_DIR", str(tmp_path))
-    return tmp_path
+    mhe_module._built.cache_clear()  # MHEs built by other tests in this process (mhe._built)
+    yield tmp_path
+    mhe_module._built.cache_clear()
 
 
 def _function():
@@ -75,3 +78,16 @@ def test_the_compiled_mhe_gives_the_interpreted_estimates(cache, solver):
         for key in ("airspeed", "alpha_aero", "beta"):
             assert getattr(a, key) == pytest.approx(getattr(b, key), rel=1e-9, abs=1e-9), key
         np.testing.assert_allclose(np.concatenate([a.x, a.p]), np.concatenate([b.x, b.p]), rtol=1e-9, atol=1e-9)
+
+
+def test_a_reset_reuses_the_built_functions(cache):
+    """A fresh MHE with the same settings (a reset to the prior) does not build again."""
+    settings = load_settings("default", window=5)
+    a, b = MHE(settings), MHE(settings)
+    assert a.nlp is b.nlp and a._ukf_map is b._ukf_map
+    assert MHE(settings.replace(window=6)).nlp is not a.nlp
+    for s in _samples(12):  # and they do not share state: the same data give the same estimates
+        ea = a.step(s)
+    for s in _samples(12):
+        eb = b.step(s)
+    np.testing.assert_array_equal(np.concatenate([ea.x, ea.p]), np.concatenate([eb.x, eb.p]))
