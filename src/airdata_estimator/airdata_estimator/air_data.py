@@ -14,7 +14,8 @@ with a standard deviation, a validity flag and the stall margin.
 
    - airspeed ``Va = ||v^n - w^n||`` (eq. 4 written in NED: a rotation does not change a
      norm, so attitude errors do not enter): var = g^T (C_w + sigma_gnss^2 I) g, g = v_r / Va
-     in NED, C_w the covariance of the total wind v_s + v_t;
+     in NED, C_w the covariance of the total wind v_s + v_t; plus (Va gamma_std_floor)^2, the
+     pitot scale's error that C_w does not see (``Settings.gamma_std_floor``; real: 1.5 %);
    - sideslip ``beta = asin(v_r,y / Va)`` (eq. 3): the same wind and GNSS terms through
      d beta / d v_r, plus the yaw error turning the ground velocity (u^b sigma_yaw / Va) and the
      roll error (w^b sigma_roll / Va). The body-y turbulence is seen by no sensor of the model
@@ -112,7 +113,7 @@ def output_uncertainty(e: Estimate, sample: Sample, s: Settings) -> dict[str, fl
     C_beta = C_b.copy()
     C_beta[1, 1] = max(C_beta[1, 1], sigma_v ** 2 + sd_gnss2)  # the unobserved lateral gust
     g_va = vr_b / Va
-    var_va = float(g_va @ C_b @ g_va)
+    var_va = float(g_va @ C_b @ g_va) + (Va * s.gamma_std_floor) ** 2  # + the pitot scale's unseen error
     # beta = asin(v_y / Va): d beta = (e_y - sin(beta) g_va) / (Va cos(beta)) . d v_r
     sb = max(-0.99, min(0.99, vr_b[1] / Va))
     g_b = (np.array([0.0, 1.0, 0.0]) - sb * g_va) / (Va * math.sqrt(1.0 - sb * sb))

@@ -88,6 +88,12 @@ class Settings:
     # AHRS error standard deviations (roll and pitch, yaw), rad: not in the estimation model
     # (eq. 15 takes the attitude as exact); added to the outputs' standard deviations.
     attitude_std: tuple[float, ...] = (0.0, 0.0)
+    # Relative standard deviation of the pitot scale that the estimate's covariance cannot
+    # see (air_data.py): gamma trades with a pitot offset and with the mean body-x gust, which
+    # the model does not have, so gamma's arrival variance (about 0.25 % on realistic flights)
+    # falls far below its actual error (0.1-2.5 %). Added to the airspeed's (and so alpha_aero's)
+    # standard deviation as Va * gamma_std_floor. 0: off.
+    gamma_std_floor: float = 0.0
     beta_valid_std: float = 0.0349  # rad (2 deg): beta_valid falls above this standard deviation
     # Pitot monitor (pitot_monitor.py): e = Va_pitot / Va_lift - 1 smoothed over tau (s), minus its
     # long-term mean (over bias_tau, s): above the threshold for fault_time (s) declares a fault,
@@ -127,6 +133,8 @@ class Settings:
         for name in ("P0", "Q", "R_normal", "R_maneuver", "W"):
             if any(not v > 0.0 for v in getattr(self, name)):
                 raise SettingsError(f"'{name}' must be positive")
+        if not 0.0 <= self.gamma_std_floor < 0.5:
+            raise SettingsError("'gamma_std_floor' must be in [0, 0.5)")
         if any(not v >= 0.0 for v in self.attitude_std):
             raise SettingsError("'attitude_std' must be non-negative")
         for name in ("beta_valid_std", "pitot_fault_threshold", "pitot_fault_tau", "pitot_bias_tau", "pitot_clear_time"):

@@ -119,6 +119,18 @@ def test_attitude_errors_widen_beta_and_alpha():
     assert loose["alpha_wind"] > tight["alpha_wind"] and loose["airspeed"] == tight["airspeed"]
 
 
+def test_the_pitot_scale_floor_widens_airspeed_and_alpha_aero_only():
+    """gamma_std_floor adds (Va floor)^2 to the airspeed's variance, which reaches alpha_aero
+    through Va; beta and alpha_wind do not see it."""
+    e, sample = _estimate(0.0), _sample(0.0)
+    base = output_uncertainty(e, sample, load_settings("default"))
+    wide = output_uncertainty(e, sample, load_settings("default", gamma_std_floor=0.015))
+    assert wide["airspeed"] ** 2 - base["airspeed"] ** 2 == pytest.approx((e.airspeed * 0.015) ** 2, rel=1e-6)
+    assert wide["alpha_aero"] > base["alpha_aero"]
+    assert wide["beta"] == base["beta"] and wide["alpha_wind"] == base["alpha_wind"]
+    assert load_settings("real").gamma_std_floor == 0.015 and load_settings("paper").gamma_std_floor == 0.0
+
+
 def test_the_unobserved_lateral_gust_bounds_beta_from_below():
     """However confident the arrival covariance, beta's standard deviation is at least the
     Dryden sigma_v (at h, W6 from the steady wind) over the airspeed."""

@@ -67,3 +67,9 @@ gnss_velocity_latency: 0.1
 turbulence_mean_tau: 60.0
 fz_huber_k: 3.0
 attitude_std: [0.0087, 0.0349]   # rad: 0.5 deg roll/pitch, 2 deg yaw (AHRS errors; air_data.py)
+# The pitot scale's error the covariance does not see (settings.py): chosen on the training
+# flights, realistic seeds 20-29 (never reported), as the smallest of 0, 0.5, 1, 1.5, 2 %
+# whose mean 2-sigma airspeed coverage reaches 90 %: 0.92 (per flight 0.62-1.00; without it
+# 0.67). The airspeed error there is mostly slow (gamma 0.1-2.5 % under its effective value:
+# 0.4-0.5 m/s of a 0.43-0.55 m/s RMSE on the worst two), the fast part (0.13 m/s) was covered.
+gamma_std_floor: 0.015
