@@ -81,9 +81,11 @@ def _compile(files: list[pathlib.Path], cc: str, target: pathlib.Path) -> None:
     if errors:
         raise RuntimeError(errors[0].strip().splitlines()[-1] if errors[0].strip() else "compiler failed")
     tmp = target.with_name(f".{target.name}.{os.getpid()}")
-    out = subprocess.run([cc, "-shared", *[str(f.with_suffix(".o")) for f in files], "-o", str(tmp)],
+    out = subprocess.run([cc, "-shared", *[str(f.with_suffix(".o")) for f in files], "-o", str(tmp), "-lm"],
                          stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
     if out.returncode != 0:
+        with contextlib.suppress(OSError):
+            tmp.unlink()
         raise RuntimeError(out.stdout.strip() or "linker failed")
     os.replace(tmp, target)
 

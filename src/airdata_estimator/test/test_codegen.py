@@ -57,6 +57,13 @@ def test_without_a_compiler_it_says_why_and_the_mhe_runs_interpreted(cache, monk
     assert not list(cache.rglob("*.so"))
 
 
+def test_a_failing_compiler_says_so_and_leaves_no_library(cache, monkeypatch):
+    monkeypatch.setenv("CC", "false")  # found, exits 1
+    g, why = codegen.compiled_function(_function())
+    assert g is None and "compiling" in why and "failed" in why
+    assert not list(cache.rglob("*.so")) and not list(cache.rglob(".*.so.*"))
+
+
 def _samples(n=30):
     """Straight level flight at 18 m/s in a 3 m/s north wind, a little vertical motion."""
     out = []
