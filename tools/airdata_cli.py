@@ -72,13 +72,11 @@ def _show_library_messages() -> None:
     """The estimator's own messages (e.g. "compiling ... once") on stderr, as airdata's."""
     import logging
 
-    log = logging.getLogger("airdata_estimator")
-    if not log.handlers:
-        handler = logging.StreamHandler(sys.stderr)
-        handler.setFormatter(logging.Formatter("airdata: %(message)s"))
-        log.addHandler(handler)
-        log.setLevel(logging.INFO)
-        log.propagate = False
+    from airdata_estimator import route_messages
+
+    handler = logging.StreamHandler(sys.stderr)
+    handler.setFormatter(logging.Formatter("airdata: %(message)s"))
+    route_messages(handler)
 
 
 def main(argv: list[str]) -> int:

@@ -10,7 +10,7 @@ functions up by name). The result is the same solver on the same functions: the 
 iterates up to floating-point rounding. ``compiled_function`` does the same for a plain
 function (the arrival-cost update's sigma-point map: 0.23 -> 0.03 ms per tick).
 
-Compiling takes a few seconds (about 5 s wall at L = 20 on 2 cores with ``-O1``), so the
+Compiling takes a few seconds (about 7 s wall at L = 20 on 2 cores with ``-O1``), so the
 library is kept in a cache keyed by the SHA-256 of the generated source, the CasADi version,
 the compiler and its flags: a solver with the same structure and constants (window, dt,
 model, process-noise weights) loads in milliseconds the next time, in any process. Data and

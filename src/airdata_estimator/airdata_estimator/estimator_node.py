@@ -64,6 +64,7 @@ from std_msgs.msg import Float64
 
 from airdata_msgs.msg import AeroCoefficients, AirData, EstimatorStatus
 
+from . import route_messages
 from .air_data import AirDataEstimator
 from .estimators import ESTIMATORS
 from .ros_inputs import (SampleAssembler, airspeed_from_differential_pressure, covariance_ned_to_enu, enu_to_ned,
@@ -112,14 +113,6 @@ class _RosLogHandler(logging.Handler):
         log(record.getMessage())
 
 
-def _forward_library_log(ros_logger) -> None:
-    log = logging.getLogger("airdata_estimator")
-    if not any(isinstance(h, _RosLogHandler) for h in log.handlers):
-        log.addHandler(_RosLogHandler(ros_logger))
-        log.setLevel(logging.INFO)
-        log.propagate = False
-
-
 class EstimatorNode(Node):
     def __init__(self) -> None:
         super().__init__("estimator_node")
@@ -153,7 +146,7 @@ class EstimatorNode(Node):
             if self.cfg[key] not in allowed:
                 raise ParameterError(f"parameter '{key}' must be one of {', '.join(allowed)}, not '{self.cfg[key]}'")
         settings = load_settings(g("config"), window=g("window") or None)
-        _forward_library_log(self.get_logger())
+        route_messages(_RosLogHandler(self.get_logger()))
         self.settings = settings
         self.estimator_name = g("estimator")
         self.estimator = AirDataEstimator(self.estimator_name, settings)

@@ -40,7 +40,7 @@ NO_INFORMATION = 1.0e6  # (m/s)^2: the input-noise variance of a missing pitot r
 @functools.lru_cache(maxsize=8)
 def _built(settings: Settings):
     """(window NLP, sigma-point map) for ``settings``, built once per process: a reset to the
-    prior (divergence, the node's clock jump) then costs no rebuild (about 0.7 s with the
+    prior (divergence, the node's clock jump) then costs no rebuild (about 0.5 s with the
     compiled functions' C generation and hashing). Both are stateless between calls (the warm
     start is passed in), and one MHE steps at a time (the node has one worker)."""
     return make_window_nlp(settings), _ukf_map(settings)

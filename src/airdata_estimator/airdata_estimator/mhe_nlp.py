@@ -20,8 +20,8 @@ minimiser; they differ in the variables and in the solver:
   Diehl 2020): ``fast`` iterates to convergence (KKT tolerances ``sqp_tol``: the same
   minimiser as ``ipopt``, about 5 steps per tick); ``rti`` takes ``rti_iterations`` steps
   per tick (1: the real-time iteration of Diehl et al. 2005, here with sqpmethod's line
-  search kept). With ``codegen`` (the default) the
-  NLP's functions run as compiled C (codegen.py; the same results, 3-6x faster per call).
+  search kept). With ``codegen`` (the default) the NLP's functions run as compiled C
+  (codegen.py; the same results, 3-6x faster per call).
 
 The input noise is also a variable at the newest sample (where eq. 25 sums it over the
 intervals only), so that every measurement is predicted from a corrected input.
@@ -111,9 +111,11 @@ class _WindowNLP:
         self.dt = settings.dt
         self.colloc = legendre_collocation(settings.collocation_degree)
         self._build()
+        self._bounds()
+        self._shift_idx = self._shift_index()
 
-    # per-formulation: _build sets self.layout, self.solver, self.lbw, self.ubw;
-    # _p_slots lists the slices holding p; _shifted lists (dst, src) pairs for the shift.
+    # per-formulation: _build sets self.layout and self.solver; _p_slots lists the slices
+    # holding p; _after_shift fixes what the plain stage shift cannot.
 
     def _bounds(self):
         lbw = -np.inf * np.ones(self.layout.n)
@@ -121,6 +123,7 @@ class _WindowNLP:
         for sl in self._p_slots():
             lbw[sl], ubw[sl] = self.s.p_min, self.s.p_max
         self.lbw, self.ubw = lbw, ubw
+        self._bounds_dm = (ca.DM(lbw), ca.DM(ubw))  # converted once: numpy -> DM costs 30-50 us each
 
     def initial_guess(self, x_hat: np.ndarray, p_hat: np.ndarray) -> np.ndarray:
         """The cold start: the arrival mean everywhere, zero noise."""
@@ -136,22 +139,20 @@ class _WindowNLP:
 
     def shift(self, prev: np.ndarray) -> np.ndarray:
         """The warm start: the previous solution shifted by one sample, the last repeated."""
-        w0 = prev[self._shift_index()]
+        w0 = prev[self._shift_idx]
         self._after_shift(w0)
         return np.clip(w0, self.lbw, self.ubw)
 
     def _shift_index(self) -> np.ndarray:
-        """w0 = prev[index]: each stage's variables taken from the next stage (built once)."""
-        if getattr(self, "_shift_idx", None) is None:
-            idx, L = self.layout.idx, self.L
-            index = np.arange(self.layout.n)
-            for name, sl in idx.items():
-                kind, j = name.rstrip("0123456789"), name[len(name.rstrip("0123456789")):]
-                if j:
-                    last = L if kind in ("x", "eu", "p") else L - 1
-                    index[sl] = np.arange(self.layout.n)[idx[f"{kind}{min(int(j) + 1, last)}"]]
-            self._shift_idx = index
-        return self._shift_idx
+        """w0 = prev[index]: each stage's variables taken from the next stage, the last repeated."""
+        idx, L = self.layout.idx, self.L
+        index = np.arange(self.layout.n)
+        for name, sl in idx.items():
+            kind, j = name.rstrip("0123456789"), name[len(name.rstrip("0123456789")):]
+            if j:
+                last = L if kind in ("x", "eu", "p") else L - 1
+                index[sl] = np.arange(self.layout.n)[idx[f"{kind}{min(int(j) + 1, last)}"]]
+        return index
 
     def _after_shift(self, w0: np.ndarray) -> None:
         pass
@@ -167,8 +168,6 @@ class _WindowNLP:
 
     def solve(self, w0: np.ndarray, par: np.ndarray):
         """-> (w, ok, status, iterations, cost)."""
-        if getattr(self, "_bounds_dm", None) is None:  # converted once: numpy -> DM costs 30-50 us each
-            self._bounds_dm = (ca.DM(self.lbw), ca.DM(self.ubw))
         sol = self.solver(x0=ca.DM(w0.tolist()), p=ca.DM(par.tolist()), lbx=self._bounds_dm[0],
                           ubx=self._bounds_dm[1], lbg=0.0, ubg=0.0)
         stats = self.solver.stats()
@@ -222,7 +221,6 @@ class CollocationNLP(_WindowNLP):
             g.append(X[j + 1] - sum(D[r] * thetas[r] for r in range(d + 1)))  # eq. 27
         nlp = {"x": lay.vector(), "p": par, "f": J, "g": ca.vertcat(*g)}
         self.solver = ca.nlpsol("mhe_ipopt", "ipopt", nlp, _ipopt_options(s))
-        self._bounds()
 
 
 class EliminatedNLP(_WindowNLP):
@@ -298,7 +296,6 @@ class EliminatedNLP(_WindowNLP):
             else:
                 solver, self.compiled = compiled, where
         self.solver = solver
-        self._bounds()
 
     def _success(self, stats) -> bool:
         if self.method == "rti":  # a fixed number of steps by design: "maximum iterations" is the normal end
