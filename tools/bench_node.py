@@ -9,10 +9,13 @@ publication: ``EstimatorStatus.latency``), whether the tick was input-driven, an
 skipped ticks; from ``airdata/air_data`` against ``truth/air_data``: the RMSE of the live
 estimates after ``skip`` seconds of flight.
 
-The simulator holds its flight until the estimator's subscriptions are matched
-(``wait_for_subscribers``); even so, in some runs the first estimate comes only 2-3 s of wall
-time later (up to 30 s of flight at 10x; cause not found), so the rows report
-``first_estimate_s`` and count gaps only after it.
+The estimator starts first; the simulator starts once this process has discovered the
+estimator's status publisher, and holds its flight until the estimator's subscriptions are
+matched (``wait_for_subscribers``), so every tick is observed. (Before, both started
+together and this listener's discovery took 2-3 s of wall time: the first ~240 ticks at 10x
+went unseen, which read as a late first estimate. The estimator had run them: the first
+status received then counted 244 ticks.) ``first_estimate_s`` is the flight time of the
+estimator's first tick (from the status's tick count, so not the listener's).
 """
 from __future__ import annotations
 
@@ -37,9 +40,9 @@ def measure(rtf: float, duration: float, skip: float) -> dict:
     logdir = log_dir("bench")
     status, est, truth = [], {}, {}
     nodes = NodeProcesses([  # the flight starts when the estimator listens (wait_for_subscribers)
+        ("airdata_estimator", "estimator_node", ["-p", "use_sim_time:=true"]),
         ("uav_sim", "sim_node", ["-p", f"real_time_factor:={rtf}", "-p", "seed:=0",
                                  "-p", f"duration:={duration + 2.0}", "-p", "wait_for_subscribers:=1"]),
-        ("airdata_estimator", "estimator_node", ["-p", "use_sim_time:=true"]),
     ], logdir)
     rclpy.init()
     node = rclpy.create_node("airdata_bench")
@@ -49,6 +52,11 @@ def measure(rtf: float, duration: float, skip: float) -> dict:
     started = time.monotonic()
     sys.stderr.write(f"bench: estimator_node on sim_node at {rtf:g}x real time, {duration:g} s of flight ...\n")
     try:
+        nodes.start(only=["estimator_node"])
+        while node.count_publishers("airdata/status") < 1:  # this listener sees the estimator
+            rclpy.spin_once(node, timeout_sec=0.05)
+            if nodes.exited() or time.monotonic() - started > 60.0:
+                raise NodeBenchError(f"bench: estimator_node did not come up; see {logdir}")
         nodes.start()
         while not (status and _t(status[-1]) >= duration - 0.5):
             rclpy.spin_once(node, timeout_sec=0.05)
@@ -69,6 +77,7 @@ def measure(rtf: float, duration: float, skip: float) -> dict:
            "airspeed": [e.airspeed - t.airspeed for e, t in pairs]}
     rms = {k: math.sqrt(float(np.mean(np.square(v)))) if v else math.nan for k, v in err.items()}
     stamps = sorted(_t(s) for s in status)
+    first = min(status, key=_t)
     return {"mode": "node", "window": 20, "real_time_factor": rtf, "input_rate_hz": 10.0 * rtf,
             "median_ms": float(np.median(lat)), "p90_ms": float(np.percentile(lat, 90)),
             "p99_ms": float(np.percentile(lat, 99)), "max_ms": float(np.max(lat)),
@@ -77,6 +86,6 @@ def measure(rtf: float, duration: float, skip: float) -> dict:
             "skipped_ticks": int(status[-1].skipped_ticks), "input_driven_share": float(np.mean([s.input_driven
                                                                                                  for s in status])),
             "missing_ticks": int(round((stamps[-1] - stamps[0]) / 0.1)) + 1 - len(stamps),
-            "first_estimate_s": stamps[0],  # flight time gone before the first estimate (see the note below)
+            "first_estimate_s": round(_t(first) - 0.1 * (first.ticks - 1), 3),  # the estimator's first tick
             "solve_median_ms": float(np.median([1e3 * s.solve_time for s in status])),
             "clean_exit": nodes.clean()}

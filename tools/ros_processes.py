@@ -48,8 +48,12 @@ class NodeProcesses:
     def __exit__(self, *exc) -> None:
         self.stop()
 
-    def start(self) -> "NodeProcesses":
+    def start(self, only=None) -> "NodeProcesses":
+        """Start the nodes not started yet (``only``: just those executables)."""
+        started = {name for name, _, _ in self.procs}
         for pkg, exe, params in self.specs:
+            if exe in started or (only is not None and exe not in only):
+                continue
             out = open(self.logdir / f"{exe}.log", "w")
             self.procs.append((exe, subprocess.Popen([str(resolve_executable(pkg, exe)), "--ros-args", *params],
                                                      stdout=out, stderr=subprocess.STDOUT), out))

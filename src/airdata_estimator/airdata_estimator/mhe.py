@@ -27,6 +27,7 @@ import casadi as ca
 import numpy as np
 
 from . import codegen, model
+from .buffered import BufferedCall
 from .mhe_nlp import make_window_nlp, parameters
 from .samples import (Estimate, Sample, SolverInfo, fz_gate, input_vector, make_estimate, measurement_vector,
                       model_sample, rotation_nb)
@@ -41,12 +42,13 @@ NO_INFORMATION = 1.0e6  # (m/s)^2: the input-noise variance of a missing pitot r
 def _built(settings: Settings):
     """(window NLP, sigma-point map) for ``settings``, built once per process: a reset to the
     prior (divergence, the node's clock jump) then costs no rebuild (about 0.5 s with the
-    compiled functions' C generation and hashing). Both are stateless between calls (the warm
-    start is passed in), and one MHE steps at a time (the node has one worker)."""
+    compiled functions' C generation and hashing). Both keep no state between calls (the warm
+    start is passed in) but their call buffers (buffered.py), so one MHE steps at a time (the
+    node has one worker)."""
     return make_window_nlp(settings), _ukf_map(settings)
 
 
-def _ukf_map(s: Settings) -> ca.Function:
+def _ukf_map(s: Settings) -> BufferedCall:
     """Eq. 35-37 for one sigma point, mapped over all 2 n_a + 1 of them."""
     a = ca.SX.sym("a", NX + NP + NX + NP + NZ + NE)  # (x, p, q_x, q_p, r, eta_u)
     u_prev = ca.SX.sym("u_prev", NU)
@@ -67,7 +69,7 @@ def _ukf_map(s: Settings) -> ca.Function:
             codegen.LOG.warning("%s; the arrival-cost update runs interpreted", where)
         else:
             f = compiled
-    return f
+    return BufferedCall(f)
 
 
 class MHE:
@@ -116,7 +118,7 @@ class MHE:
 
         def transform(points):  # eq. 35-37 for all sigma points at once
             chi, gam = self._ukf_map(points.T, u_prev, u_now, w6)
-            return np.asarray(chi).T, np.asarray(gam).T
+            return chi.T, gam.T
 
         res = unscented_update(aug_mean, aug_cov, s.kappa, transform)
         mean = res.mean if s.arrival_mean == "predicted" else res.updated_mean(z_now)

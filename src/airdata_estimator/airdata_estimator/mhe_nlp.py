@@ -23,6 +23,19 @@ minimiser; they differ in the variables and in the solver:
   search kept). With ``codegen`` (the default) the NLP's functions run as compiled C
   (codegen.py; the same results, 3-6x faster per call).
 
+Why one step per tick is not enough here (measured on the paper flight, L = 20, 300 s): one
+step from the shifted solution lands within 3 mm/s (median 0.1 mm/s) of that window's
+converged turbulence, and within 3e-5 m/s of its steady wind, but that remainder has the
+same sign tick after tick, and the arrival cost carries p on from window to window: the
+steady wind drifts 0.1-0.15 m/s and K*C_Lalpha 0.07 from the converged trajectory, hence
+RMSEs 6-14 % off on beta and airspeed. A 100x weaker f_z row removes most of the drift (the
+curvature of the lift in alpha and V_a-bar, which the Gauss-Newton Hessian leaves out);
+these did not help: the exact Hessian of the f_z rows (drift 2x larger), the turbulence
+noise as a residual of (x_j, x_{j+1}) instead of a constrained variable (unchanged, and
+``fast`` slower), the newest stage's variables warm-started at their converged values
+(larger), HPIPM tolerances 1e-10 (unchanged). A second step shrinks the remainder about 100x
+(``rti_iterations: 2``, the shipped configs).
+
 The input noise is also a variable at the newest sample (where eq. 25 sums it over the
 intervals only), so that every measurement is predicted from a corrected input.
 """
@@ -32,6 +45,7 @@ import casadi as ca
 import numpy as np
 
 from . import codegen, model
+from .buffered import BufferedCall
 from .collocation import legendre_collocation, linear_transition
 from .settings import Settings
 
@@ -113,6 +127,7 @@ class _WindowNLP:
         self._build()
         self._bounds()
         self._shift_idx = self._shift_index()
+        self._buffers()
 
     # per-formulation: _build sets self.layout and self.solver; _p_slots lists the slices
     # holding p; _after_shift fixes what the plain stage shift cannot.
@@ -123,7 +138,11 @@ class _WindowNLP:
         for sl in self._p_slots():
             lbw[sl], ubw[sl] = self.s.p_min, self.s.p_max
         self.lbw, self.ubw = lbw, ubw
-        self._bounds_dm = (ca.DM(lbw), ca.DM(ubw))  # converted once: numpy -> DM costs 30-50 us each
+
+    def _buffers(self):
+        """The solver is called through buffered.BufferedCall (no DM conversion per call)."""
+        self._call = BufferedCall(self.solver, outputs=("x", "f"))
+        self._call.inputs["lbx"][:, 0], self._call.inputs["ubx"][:, 0] = self.lbw, self.ubw  # lbg = ubg = 0
 
     def initial_guess(self, x_hat: np.ndarray, p_hat: np.ndarray) -> np.ndarray:
         """The cold start: the arrival mean everywhere, zero noise."""
@@ -168,13 +187,12 @@ class _WindowNLP:
 
     def solve(self, w0: np.ndarray, par: np.ndarray):
         """-> (w, ok, status, iterations, cost)."""
-        sol = self.solver(x0=ca.DM(w0.tolist()), p=ca.DM(par.tolist()), lbx=self._bounds_dm[0],
-                          ubx=self._bounds_dm[1], lbg=0.0, ubg=0.0)
-        stats = self.solver.stats()
-        w = np.asarray(sol["x"]).ravel()
+        w, f = self._call(x0=w0, p=par)
+        w = w.ravel()
+        stats = self._call.stats()
         status = str(stats["return_status"])
         ok = self._success(stats) and bool(np.all(np.isfinite(w)))
-        return w, ok, status, int(stats["iter_count"]), float(sol["f"])
+        return w, ok, status, int(stats["iter_count"]), float(f[0, 0])
 
     def _success(self, stats) -> bool:
         return bool(stats["success"])

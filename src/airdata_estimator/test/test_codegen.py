@@ -98,3 +98,29 @@ def test_a_reset_reuses_the_built_functions(cache):
     for s in _samples(12):
         eb = b.step(s)
     np.testing.assert_array_equal(np.concatenate([ea.x, ea.p]), np.concatenate([eb.x, eb.p]))
+
+
+@pytest.mark.parametrize("solver", ["ipopt", "fast", "rti"])
+def test_the_buffered_solver_call_gives_the_plain_call(cache, solver):
+    """_WindowNLP.solve goes through buffered.BufferedCall: the same solution, cost, status and
+    iteration count as the ordinary call with DM arguments."""
+    mhe = MHE(load_settings("default", window=5, solver=solver))
+    calls = []
+    solve = mhe.nlp.solve
+
+    def recording(w0, par):
+        calls.append((w0.copy(), par.copy()))
+        return solve(w0, par)
+
+    mhe.nlp.solve = recording
+    for s in _samples(12):
+        mhe.step(s)
+    assert len(calls) == 7
+    nlp = mhe.nlp
+    for w0, par in calls[-3:]:
+        w, ok, status, iterations, cost = solve(w0, par)
+        sol = nlp.solver(x0=w0, p=par, lbx=nlp.lbw, ubx=nlp.ubw, lbg=0.0, ubg=0.0)
+        stats = nlp.solver.stats()
+        np.testing.assert_array_equal(w, np.asarray(sol["x"]).ravel())
+        assert cost == float(sol["f"]) and status == stats["return_status"] and iterations == stats["iter_count"]
+        assert ok
