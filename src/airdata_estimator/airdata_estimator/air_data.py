@@ -25,7 +25,9 @@ with a standard deviation, a validity flag and the stall margin.
    - alpha from the wind triangle (eq. 2): wind and GNSS terms, plus the pitch error
      (u^b sigma_pitch / Va);
    - alpha from the aerodynamic model (eq. 1 inverted): f_z (variance R_normal[0], the
-     tuning's f_z error), Va, K C_L0 and K C_Lalpha with their covariance;
+     tuning's f_z error), Va, K C_L0 and K C_Lalpha with their covariance; plus
+     ``Settings.alpha_aero_std_floor`` squared, the lift line's per-flight offset that this
+     covariance does not see (real: 0.43 deg);
    - stall margin = alpha_aero - stall_alpha (rad; negative below the stall angle), the
      standard deviation of alpha_aero; ``stall_warning`` when alpha's 2-sigma upper bound
      passes the stall angle.
@@ -130,7 +132,8 @@ def output_uncertainty(e: Estimate, sample: Sample, s: Settings) -> dict[str, fl
     d_va = 2.0 * sample.fz / (Vm ** 3 * ka)
     d_k = np.array([-1.0 / ka, -(-sample.fz / Vm ** 2 - k0) / ka])
     C_k = e.cov[6:8, 6:8]
-    var_alpha_aero = d_fz ** 2 * s.R_normal[0] + d_va ** 2 * var_va + float(d_k @ C_k @ d_k)
+    var_alpha_aero = (d_fz ** 2 * s.R_normal[0] + d_va ** 2 * var_va + float(d_k @ C_k @ d_k)
+                      + s.alpha_aero_std_floor ** 2)  # + the lift line's unseen offset
     return {"airspeed": math.sqrt(var_va), "beta": math.sqrt(var_beta), "alpha_wind": math.sqrt(var_alpha_wind),
             "alpha_aero": math.sqrt(var_alpha_aero), "wind_cov": C_w}
 

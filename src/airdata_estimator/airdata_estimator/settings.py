@@ -94,6 +94,11 @@ class Settings:
     # falls far below its actual error (0.1-2.5 %). Added to the airspeed's (and so alpha_aero's)
     # standard deviation as Va * gamma_std_floor. 0: off.
     gamma_std_floor: float = 0.0
+    # Standard deviation of alpha_aero that the covariance cannot see, rad (air_data.py): the
+    # lift line's offset from the K*C_L0 / mean vertical gust trade (eq. 1 with f_z alone does
+    # not separate them), which stays for a whole flight and differs from flight to flight.
+    # Added in quadrature to alpha_aero's standard deviation (and the stall margin's). 0: off.
+    alpha_aero_std_floor: float = 0.0
     beta_valid_std: float = 0.0349  # rad (2 deg): beta_valid falls above this standard deviation
     # Pitot monitor (pitot_monitor.py): e = Va_pitot / Va_lift - 1 smoothed over tau (s), minus its
     # long-term mean (over bias_tau, s): above the threshold for fault_time (s) declares a fault,
@@ -135,6 +140,8 @@ class Settings:
                 raise SettingsError(f"'{name}' must be positive")
         if not 0.0 <= self.gamma_std_floor < 0.5:
             raise SettingsError("'gamma_std_floor' must be in [0, 0.5)")
+        if not 0.0 <= self.alpha_aero_std_floor < 0.2:
+            raise SettingsError("'alpha_aero_std_floor' must be in [0, 0.2) rad")
         if any(not v >= 0.0 for v in self.attitude_std):
             raise SettingsError("'attitude_std' must be non-negative")
         for name in ("beta_valid_std", "pitot_fault_threshold", "pitot_fault_tau", "pitot_bias_tau", "pitot_clear_time"):

@@ -131,6 +131,17 @@ def test_the_pitot_scale_floor_widens_airspeed_and_alpha_aero_only():
     assert load_settings("real").gamma_std_floor == 0.015 and load_settings("paper").gamma_std_floor == 0.0
 
 
+def test_the_lift_line_floor_widens_alpha_aero_and_the_stall_margin_only():
+    """alpha_aero_std_floor adds floor^2 to alpha_aero's variance and nothing else."""
+    e, sample = _estimate(0.0), _sample(0.0)
+    base = output_uncertainty(e, sample, load_settings("default"))
+    wide = output_uncertainty(e, sample, load_settings("default", alpha_aero_std_floor=0.0075))
+    assert wide["alpha_aero"] ** 2 - base["alpha_aero"] ** 2 == pytest.approx(0.0075 ** 2, rel=1e-9)
+    for key in ("airspeed", "beta", "alpha_wind"):
+        assert wide[key] == base[key], key
+    assert load_settings("real").alpha_aero_std_floor == 0.0075 and load_settings("paper").alpha_aero_std_floor == 0.0
+
+
 def test_the_unobserved_lateral_gust_bounds_beta_from_below():
     """However confident the arrival covariance, beta's standard deviation is at least the
     Dryden sigma_v (at h, W6 from the steady wind) over the airspeed."""

@@ -73,3 +73,11 @@ attitude_std: [0.0087, 0.0349]   # rad: 0.5 deg roll/pitch, 2 deg yaw (AHRS erro
 # 0.67). The airspeed error there is mostly slow (gamma 0.1-2.5 % under its effective value:
 # 0.4-0.5 m/s of a 0.43-0.55 m/s RMSE on the worst two), the fast part (0.13 m/s) was covered.
 gamma_std_floor: 0.015
+# The lift line's offset the covariance does not see (settings.py), rad: on the same training
+# flights (seeds 20-29, 700 s, after 100 s) alpha_aero's error has a per-flight mean of
+# -0.72..+0.56 deg (the K*C_L0 / mean vertical gust trade), RMS 0.43 deg, while its standard
+# deviation (median 0.34-0.40 deg) covers the rest: the floor is that RMS, 0.0075 rad.
+# Mean 2-sigma coverage there 0.89 -> 0.98 (per flight 0.60-1.00 -> 0.86-1.00). (The rule
+# used for gamma, the smallest floor reaching 90 %, would give 0.1 deg: 0.904, with two
+# flights at 0.66-0.70; the RMS of the offsets is what the standard deviation should hold.)
+alpha_aero_std_floor: 0.0075
