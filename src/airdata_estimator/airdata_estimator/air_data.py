@@ -28,6 +28,11 @@ with a standard deviation, a validity flag and the stall margin.
      tuning's f_z error), Va, K C_L0 and K C_Lalpha with their covariance; plus
      ``Settings.alpha_aero_std_floor`` squared, the lift line's per-flight offset that this
      covariance does not see (real: 0.43 deg);
+   - the total wind (``AirData.wind_cov``: the node's ``airdata/wind`` covariance, the
+     CSV's ``wind_*_std``): C_w plus, in body axes, the same unseen errors: at least sigma_v^2
+     along body y (the lateral gust), (Va gamma_std_floor)^2 along x, (Va
+     alpha_aero_std_floor)^2 along z (C_w alone, the arrival covariance's, gave 0.1-0.2 m/s
+     against 0.4-0.75 m/s errors on realistic flights);
    - stall margin = alpha_aero - stall_alpha (rad; negative below the stall angle), the
      standard deviation of alpha_aero; ``stall_warning`` when alpha's 2-sigma upper bound
      passes the stall angle.
@@ -61,8 +66,9 @@ from .samples import (COLUMNS, Estimate, Sample, input_vector, measurement_vecto
                       with_imu_pitch_offset)
 from .settings import Settings
 
+WIND_STD_COLUMNS = ("wind_n_std", "wind_e_std", "wind_d_std")  # the total wind's (NED, m/s)
 OUTPUT_COLUMNS = ("airspeed_std", "alpha_aero_std", "alpha_wind_std", "beta_std", "pitot_fault", "beta_valid",
-                  "stall_margin", "stall_margin_std", "stall_warning")
+                  "stall_margin", "stall_margin_std", "stall_warning") + WIND_STD_COLUMNS
 ALL_COLUMNS = COLUMNS + OUTPUT_COLUMNS  # an estimate row then its outputs (AirData.full_row)
 
 
@@ -73,7 +79,7 @@ class AirData:
     alpha_aero_std: float  # rad
     alpha_wind_std: float  # rad
     beta_std: float  # rad
-    wind_cov: np.ndarray  # (3, 3) covariance of the total wind, NED, (m/s)^2
+    wind_cov: np.ndarray  # (3, 3) covariance of the total wind, NED, (m/s)^2 (output_uncertainty)
     pitot_fault: bool
     pitot_status: str  # the monitor's word: ok, no data, inconsistent, ...
     beta_valid: bool
@@ -85,7 +91,7 @@ class AirData:
         """The values of OUTPUT_COLUMNS."""
         return [self.airspeed_std, self.alpha_aero_std, self.alpha_wind_std, self.beta_std,
                 float(self.pitot_fault), float(self.beta_valid), self.stall_margin, self.stall_margin_std,
-                float(self.stall_warning)]
+                float(self.stall_warning), *np.sqrt(np.diag(self.wind_cov))]
 
     def full_row(self) -> list[float]:
         """The values of ALL_COLUMNS."""
@@ -134,8 +140,17 @@ def output_uncertainty(e: Estimate, sample: Sample, s: Settings) -> dict[str, fl
     C_k = e.cov[6:8, 6:8]
     var_alpha_aero = (d_fz ** 2 * s.R_normal[0] + d_va ** 2 * var_va + float(d_k @ C_k @ d_k)
                       + s.alpha_aero_std_floor ** 2)  # + the lift line's unseen offset
+    # the total wind as published: C_w with, in body axes, what no covariance of the model holds
+    # (as for the outputs above): the unobserved lateral gust (at least sigma_v^2 along body y),
+    # the pitot scale's error along body x (Va gamma_std_floor) and the lift line's offset along
+    # body z (Va alpha_aero_std_floor: an alpha offset is a vertical-gust offset)
+    C_wb = R @ C_w @ R.T
+    C_wb[0, 0] += (Va * s.gamma_std_floor) ** 2
+    C_wb[1, 1] = max(C_wb[1, 1], sigma_v ** 2)
+    C_wb[2, 2] += (Va * s.alpha_aero_std_floor) ** 2
+    wind_cov = R.T @ C_wb @ R
     return {"airspeed": math.sqrt(var_va), "beta": math.sqrt(var_beta), "alpha_wind": math.sqrt(var_alpha_wind),
-            "alpha_aero": math.sqrt(var_alpha_aero), "wind_cov": C_w}
+            "alpha_aero": math.sqrt(var_alpha_aero), "wind_cov": 0.5 * (wind_cov + wind_cov.T)}
 
 
 class AirDataEstimator:

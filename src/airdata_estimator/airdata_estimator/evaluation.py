@@ -23,7 +23,7 @@ import pathlib
 import numpy as np
 
 from .flightlog import FlightLogError, read_columns
-from .air_data import OUTPUT_COLUMNS
+from .air_data import OUTPUT_COLUMNS, WIND_STD_COLUMNS
 from .samples import COLUMNS, rotation_nb
 
 TRUTH = ("t", "true_wind_n", "true_wind_e", "true_wind_d", "true_airspeed", "true_alpha", "true_beta",
@@ -32,22 +32,21 @@ METRICS = ("alpha_aero_deg", "alpha_wind_deg", "beta_deg", "airspeed_mps", "wind
 PAPER_MHE = {"alpha_aero_deg": 0.25, "alpha_wind_deg": 0.93, "beta_deg": 1.06, "airspeed_mps": 0.08}
 PAPER_EKF = {"alpha_aero_deg": 1.16, "beta_deg": 9.34, "airspeed_mps": 0.18}
 COVERED = {"airspeed_mps": "airspeed_std", "alpha_aero_deg": "alpha_aero_std", "alpha_wind_deg": "alpha_wind_std",
-           "beta_deg": "beta_std", "wind_s_n_mps": "wind_s_n_std", "wind_s_e_mps": "wind_s_e_std",
-           "wind_s_d_mps": "wind_s_d_std"}
+           "beta_deg": "beta_std", "wind_n_mps": "wind_n_std", "wind_e_mps": "wind_e_std", "wind_d_mps": "wind_d_std",
+           "wind_s_n_mps": "wind_s_n_std", "wind_s_e_mps": "wind_s_e_std", "wind_s_d_mps": "wind_s_d_std"}
 VISIBLE_MPS = 1.0  # m/s: a pitot fault is visible once the reading is this far off the healthy one
 
 
 def read_estimate(path) -> dict[str, np.ndarray]:
     """The estimate's columns; the outputs' columns (air_data.OUTPUT_COLUMNS) when present."""
     cols, _ = read_columns(path, COLUMNS)
-    try:
-        cols.update(read_columns(path, OUTPUT_COLUMNS)[0])
-    except FlightLogError:
-        pass  # an estimate written before the outputs existed
+    n_wind = len(WIND_STD_COLUMNS)
+    cols.update(_optional_columns(path, OUTPUT_COLUMNS[:-n_wind]))  # none: written before the outputs existed
+    cols.update(_optional_columns(path, OUTPUT_COLUMNS[-n_wind:]))  # none: before the wind's standard deviations
     return cols
 
 
-def _optional_truth(path, names) -> dict[str, np.ndarray]:
+def _optional_columns(path, names) -> dict[str, np.ndarray]:
     try:
         return read_columns(path, names)[0]
     except FlightLogError:
@@ -59,8 +58,8 @@ def read_truth(path) -> dict[str, np.ndarray]:
         cols, _ = read_columns(path, TRUTH)
     except FlightLogError as exc:
         raise FlightLogError(f"{exc} (--truth needs a simulated flight log with its true_* columns)") from None
-    cols.update(_optional_truth(path, ("true_wind_s_n", "true_wind_s_e", "true_wind_s_d")))
-    cols.update(_optional_truth(path, ("true_pitot",)))
+    cols.update(_optional_columns(path, ("true_wind_s_n", "true_wind_s_e", "true_wind_s_d")))
+    cols.update(_optional_columns(path, ("true_pitot",)))
     return cols
 
 

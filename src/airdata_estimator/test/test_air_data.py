@@ -4,7 +4,7 @@ import math
 import numpy as np
 import pytest
 
-from airdata_estimator.air_data import output_uncertainty, wind_covariance
+from airdata_estimator.air_data import AirDataEstimator, output_uncertainty, wind_covariance
 from airdata_estimator.pitot_monitor import PitotMonitor
 from airdata_estimator.samples import Estimate, Sample, SolverInfo, rotation_nb
 from airdata_estimator.settings import load_settings
@@ -152,6 +152,48 @@ def test_the_unobserved_lateral_gust_bounds_beta_from_below():
     sigma_v = float(np.asarray(turbulence_intensity(100.0, 6.0)).ravel()[1])
     assert sd["beta"] == pytest.approx(math.sqrt(sigma_v ** 2 + np.mean(s.W[3:6])) / 18.0, rel=0.01)
     assert sd["airspeed"] < 0.05  # the lateral gust does not enter the airspeed to first order
+
+
+def test_the_published_wind_covariance_holds_the_unseen_errors_in_body_axes():
+    """The total wind's covariance (AirData.wind_cov, the node's TwistWithCovariance, the
+    CSV's wind_*_std) is C_w plus, in body axes, what the arrival covariance cannot hold: at
+    least sigma_v^2 along body y (the lateral gust no sensor sees), (Va gamma_std_floor)^2
+    along body x, (Va alpha_aero_std_floor)^2 along body z; so with a heading of 90 deg the
+    lateral floor lands on north."""
+    from airdata_estimator.model import turbulence_intensity
+    from airdata_estimator.samples import rotation_nb
+    s = load_settings("default", attitude_std=(0.0, 0.0), turbulence_w6="6", gamma_std_floor=0.015,
+                      alpha_aero_std_floor=0.0075)
+    tiny = 1e-8
+    e = _estimate(0.0, cov=np.diag([tiny] * 9))
+    sample = Sample(0.0, -9.0, 0.0, (0.0, 18.0, 0.0), (0.0, ALPHA, math.pi / 2), 16.0, 100.0)  # flying east
+    C = output_uncertainty(e, sample, s)["wind_cov"]
+    sigma_v = float(np.asarray(turbulence_intensity(100.0, 6.0)).ravel()[1])
+    np.testing.assert_allclose(C, C.T, atol=0.0)
+    R = rotation_nb(*sample.euler)
+    Cb = R @ C @ R.T
+    assert Cb[1, 1] == pytest.approx(sigma_v ** 2, rel=1e-6)
+    assert Cb[0, 0] == pytest.approx(2 * tiny + (18.0 * 0.015) ** 2, rel=1e-6)
+    assert Cb[2, 2] == pytest.approx(2 * tiny + (18.0 * 0.0075) ** 2, rel=1e-6)
+    assert C[0, 0] == pytest.approx(sigma_v ** 2, rel=1e-6)  # body y is north when flying east
+    # and the estimate CSV's wind_*_std are its diagonal's square roots
+    air = AirDataEstimator("mhe", s)
+    out = air.step(_sample(0.0))
+    assert out.row()[-3:] == pytest.approx(np.sqrt(np.diag(out.wind_cov)).tolist())
+
+
+def test_an_estimate_without_the_newer_columns_still_reads(tmp_path):
+    """evaluate reads estimates written before the outputs or the wind's standard deviations existed."""
+    from airdata_estimator.air_data import ALL_COLUMNS, WIND_STD_COLUMNS
+    from airdata_estimator.evaluation import read_estimate
+    from airdata_estimator.samples import COLUMNS
+    air = AirDataEstimator("mhe", load_settings("default"))
+    rows = [air.step(_sample(0.1 * k)).full_row() for k in range(3)]
+    for names in (ALL_COLUMNS[:-len(WIND_STD_COLUMNS)], COLUMNS):
+        path = tmp_path / f"est{len(names)}.csv"
+        path.write_text(",".join(names) + "\n" + "\n".join(",".join(repr(v) for v in r[:len(names)]) for r in rows) + "\n")
+        cols = read_estimate(path)
+        assert set(cols) == set(names) and len(cols["t"]) == 3
 
 
 @pytest.mark.parametrize("name", ["mhe", "ekf"])
