@@ -109,14 +109,14 @@ def output_uncertainty(e: Estimate, sample: Sample, s: Settings) -> dict[str, fl
     sample = with_imu_pitch_offset(sample, s.imu_pitch_offset)  # the airframe's attitude
     C_w = wind_covariance(e.cov)
     sd_gnss2 = float(np.mean(s.W[3:6]))  # the tuning's GNSS velocity variance (input noise, eq. 59)
-    C_v = C_w + sd_gnss2 * np.eye(3)  # covariance of v_r in NED
     v_ned = np.asarray(sample.v_ned, float)
     vr_n = v_ned - e.wind
     Va = max(float(np.linalg.norm(vr_n)), 1.0)
     R = rotation_nb(*sample.euler)
     vr_b = R @ vr_n
     ub = (R @ v_ned)[0]
-    C_b = R @ C_v @ R.T
+    C_wb = R @ C_w @ R.T  # the total wind's covariance in body axes
+    C_b = C_wb + sd_gnss2 * np.eye(3)  # covariance of v_r in body axes (the GNSS noise is isotropic)
     sigma_v = float(np.asarray(turbulence_intensity(sample.h, s.w6(e.p[0:3]))).ravel()[1])
     C_beta = C_b.copy()
     C_beta[1, 1] = max(C_beta[1, 1], sigma_v ** 2 + sd_gnss2)  # the unobserved lateral gust
@@ -144,7 +144,7 @@ def output_uncertainty(e: Estimate, sample: Sample, s: Settings) -> dict[str, fl
     # (as for the outputs above): the unobserved lateral gust (at least sigma_v^2 along body y),
     # the pitot scale's error along body x (Va gamma_std_floor) and the lift line's offset along
     # body z (Va alpha_aero_std_floor: an alpha offset is a vertical-gust offset)
-    C_wb = R @ C_w @ R.T
+    C_wb = C_wb.copy()
     C_wb[0, 0] += (Va * s.gamma_std_floor) ** 2
     C_wb[1, 1] = max(C_wb[1, 1], sigma_v ** 2)
     C_wb[2, 2] += (Va * s.alpha_aero_std_floor) ** 2

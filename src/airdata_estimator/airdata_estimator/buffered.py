@@ -8,8 +8,9 @@ input and per requested output, points the buffer at them once, and per call onl
 new values in and the results out. The numbers are the ordinary call's (tested).
 
 Arrays are column-major (CasADi's storage order), so an (n, m) input takes an (n, m) array
-as the ordinary call does, or a length-n vector for every column. Only dense inputs and outputs are supported. The arrays
-belong to the object: one call at a time (not thread-safe; the estimators step on one thread).
+as the ordinary call does, or a length-n vector for every column. Only dense inputs and
+outputs are supported. The arrays belong to the object: one call at a time (not
+thread-safe; the estimators step on one thread).
 """
 from __future__ import annotations
 
