@@ -28,13 +28,20 @@ def test_estimator_node_on_the_simulator(launch, ros):
     # simulator and this test on 2 cores; the shipped solver (rti, 2 Gauss-Newton steps, about
     # 1.5 ms a tick) keeps up (README, bench)
     # the node's compiled functions are built here first if not cached (codegen.py: seconds of
-    # compiling; the simulator does not wait, and this test is about keeping up, not start-up)
+    # compiling); the flight starts once the estimator listens (wait_for_subscribers), so the
+    # estimator sees it from t = 0 and the checks below do not depend on how long the estimator
+    # took to start (they did: alpha's error after 100 s moved 0.39-1.06 deg with the start)
     from airdata_estimator.estimators import make_estimator
     from airdata_estimator.settings import load_settings
 
     make_estimator("mhe", load_settings("default"))
-    sim = launch.run("uav_sim", "sim_node", "--ros-args", "-p", "real_time_factor:=10.0", "-p", "seed:=1")
-    est = launch.run("airdata_estimator", "estimator_node", "--ros-args", "-p", "use_sim_time:=true")
+    # input_delay 1 s (100 ms of wall time at 10x): the timer's fallback, which forms a sample
+    # from what is there, must not pre-empt an input that is only late on a busy machine
+    est = launch.run("airdata_estimator", "estimator_node", "--ros-args", "-p", "use_sim_time:=true",
+                     "-p", "input_delay:=1.0")
+    ros.wait_for_publisher("airdata/air_data")  # this test hears the estimates from the first one
+    sim = launch.run("uav_sim", "sim_node", "--ros-args", "-p", "real_time_factor:=10.0", "-p", "seed:=1",
+                     "-p", "wait_for_subscribers:=1")
     ros.spin_until(lambda: air and _t(air[-1]) >= 130.0, timeout=150.0, what="estimates up to 130 s of sim time")
     ros.spin_for(1.0)  # let the other topics' messages of the same ticks arrive
     launch.shutdown()
@@ -58,6 +65,17 @@ def test_estimator_node_on_the_simulator(launch, ros):
     err_alpha = np.degrees([a.alpha_aero - b.alpha_aero for a, b in pairs])
     assert np.max(np.abs(err_va)) < 0.5 and np.max(np.abs(err_alpha)) < 1.0, (np.max(np.abs(err_va)),
                                                                                np.max(np.abs(err_alpha)))
+    # the node is the core on the same readings: sim_node flies `simulate`'s flight for the seed
+    # (from t = 0), the node starts at the first input, so `estimate`'s core gives the same
+    # numbers on every tick up to the first one the node skipped (after that its window differs)
+    offline = _offline_estimates(seed=1, until=_t(air[-1]))
+    gap = np.flatnonzero(steps > 1)
+    same = air[:gap[0] + 1] if gap.size else air
+    assert _t(air[0]) == 0.0 and len(same) >= 100, (_t(air[0]), len(same))
+    for m in same:
+        e = offline[round(_t(m), 3)].estimate
+        assert (m.airspeed, m.alpha_aero, m.alpha_wind, m.beta) == pytest.approx(
+            (e.airspeed, e.alpha_aero, e.alpha_wind, e.beta), abs=1e-7), _t(m)
     # ENU wind (the air moves west in a wind from the east): the estimate's steady wind heads there
     assert np.mean([m.wind_steady.x for m in air[-20:]]) < -1.0
     assert coef and 0.0 <= coef[-1].k_clalpha <= 1.0
@@ -75,6 +93,23 @@ def test_estimator_node_on_the_simulator(launch, ros):
     assert np.reshape(last.wind_covariance, (3, 3)) == pytest.approx(np.reshape(last.wind_covariance, (3, 3)).T)
     assert all(s.level == DiagnosticStatus.OK for s in diag[-1].status if s.name.startswith("airdata: input")), \
         [(s.name, s.message) for s in diag[-1].status]
+
+
+def _offline_estimates(seed: int, until: float) -> dict:
+    """``estimate``'s core (AirDataEstimator, `default`) on `simulate`'s flight of sim_node's
+    default parameters and ``seed``, by tick time (s, rounded to ms)."""
+    from airdata_estimator.air_data import AirDataEstimator
+    from airdata_estimator.settings import load_settings
+    from sim_bridge import to_estimator_sample
+    from uav_sim.airframe import load_airframe
+    from uav_sim.scenarios import get_scenario
+    from uav_sim.sensors import sensor_config
+    from uav_sim.simulator import SimConfig, Simulator, WindConfig
+
+    sim = Simulator(load_airframe("x8"), get_scenario("paper"),
+                    SimConfig(wind=WindConfig(6.0, 90.0, 6.0), sensors=sensor_config("paper", {}), seed=seed, rate=10.0))
+    est = AirDataEstimator("mhe", load_settings("default"))
+    return {round(s.t, 3): est.step(to_estimator_sample(s)) for s in sim.run(until)}
 
 
 class FlightPublisher:

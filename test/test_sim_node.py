@@ -105,7 +105,22 @@ def test_sim_node_waits_for_its_subscribers(launch, ros):
     ros.spin_until(lambda: len(imu) >= 5, timeout=30.0, what="imu messages once there are two subscribers")
     launch.shutdown()
     proc.assert_clean_exit()
-    assert _stamp(imu[0]) == pytest.approx(0.1, abs=1e-6)  # the whole flight, from its first sample
+    assert _stamp(imu[0]) == pytest.approx(0.0, abs=1e-6)  # the whole flight, from its first sample
+    # the same flight as `simulate` logs for the same seed (the sample at t = 0 included): an
+    # estimator on the topics and `estimate` on the log see the same readings
+    from uav_sim.airframe import load_airframe
+    from uav_sim.ros_frames import frd_to_flu
+    from uav_sim.scenarios import get_scenario
+    from uav_sim.sensors import sensor_config
+    from uav_sim.simulator import SimConfig, Simulator, WindConfig
+
+    logged = Simulator(load_airframe("x8"), get_scenario("paper"),
+                       SimConfig(wind=WindConfig(6.0, 90.0, 6.0), sensors=sensor_config("paper", {}), seed=0,
+                                 rate=10.0)).run(0.4)
+    for msg, s in zip(imu, logged):
+        assert _stamp(msg) == pytest.approx(s.t, abs=1e-9)
+        a = msg.linear_acceleration
+        assert [a.x, a.y, a.z] == pytest.approx(list(frd_to_flu(s.reading.accel)), abs=1e-12)
 
 
 def test_sim_node_bad_parameter_is_one_line_and_exit_2(launch):

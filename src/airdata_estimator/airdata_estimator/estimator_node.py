@@ -286,13 +286,19 @@ class EstimatorNode(Node):
 
     def _on_input(self) -> None:
         """Run the next sample times at once when their last input has arrived (``ready``):
-        the latency is then the solve, not ``input_delay``. The timer stays the fallback for
-        late, missing or stale inputs (zero-order hold, the pitot timeout)."""
-        if not math.isfinite(self._last_sample_t):
-            return  # the timer starts the grid
-        t = self._last_sample_t + self.period
+        the latency is then the solve, not ``input_delay``; the first is the earliest time all
+        inputs reach (``first_time``). The timer stays the fallback for late, missing or stale
+        inputs (zero-order hold, the pitot timeout; a pitot that never sends)."""
+        if math.isfinite(self._last_sample_t):
+            t = self._last_sample_t + self.period
+        else:  # the grid starts at the first time every input reaches (else the timer starts it)
+            t = self.assembler.first_time(self.period)
+            if t is None:
+                return
         if not self.assembler.ready(round(t, 9)):
             return
+        if not math.isfinite(self._last_sample_t):
+            self._last_sample_t = t - self.period
         if self._ready_mark[0] != round(t, 9):  # when the next sample became formable: latency from here
             self._ready_mark = (round(t, 9), time.monotonic())
         for _ in range(50):  # the newest sample time the inputs allow

@@ -163,6 +163,18 @@ class SampleAssembler:
         """The stamp a role's message for sample time t carries: the GNSS velocity t + latency."""
         return t + self.gnss_latency if role == "gnss_velocity" else t
 
+    def first_time(self, period: float) -> float | None:
+        """The earliest sample time on the grid ``k * period`` (s) that every role's oldest
+        buffered message reaches (the GNSS velocity's stamp less its latency), or None while a
+        role has sent nothing. The node starts its grid there, so the first inputs are used
+        and where a flight starts does not depend on when the node's timer first fires."""
+        firsts = []
+        for role, buf in self.buffers.items():
+            if not buf.stamps:
+                return None
+            firsts.append(buf.stamps[0] - self._stamp_for(role, 0.0))
+        return math.ceil(round(max(firsts) / period, 6)) * period
+
     def ready(self, t: float) -> bool:
         """Every role has a message stamped at or after t (the GNSS velocity: t + latency), so
         ``sample(t)`` interpolates and no later message can change it; a gone pitot does not

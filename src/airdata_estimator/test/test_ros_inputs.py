@@ -111,6 +111,28 @@ def test_ready_when_every_role_has_reached_the_sample_time():
     assert math.isnan(a.sample(3.1)[0].pitot)
 
 
+def test_first_time_is_the_first_grid_time_every_role_reaches():
+    """The node's grid starts at the earliest multiple of the period at which every role has a
+    message at or before it (GNSS: its stamp less the latency); None while a role is silent."""
+    a = SampleAssembler(gnss_latency=0.1)
+    inputs = {"imu": (-9.8, 0.0), "attitude": (0.0, 0.0, 0.0), "gnss_velocity": (18.0, 0.0, 0.0),
+              "altitude": (100.0,), "pitot": (18.0,)}
+    firsts = {"imu": 12.21, "attitude": 12.25, "gnss_velocity": 12.4, "altitude": 12.0}
+    for role, t in firsts.items():
+        a.buffers[role].add(t, inputs[role])
+    assert a.first_time(0.1) is None  # no pitot yet
+    a.buffers["pitot"].add(12.33, inputs["pitot"])
+    assert a.first_time(0.1) == pytest.approx(12.4)  # the pitot's 12.33, rounded up to the grid
+    a.buffers["pitot"].add(12.2, inputs["pitot"])  # an older one, out of order
+    assert a.first_time(0.1) == pytest.approx(12.3)  # now the GNSS: 12.4 s is the velocity of 12.3 s
+    assert a.sample(12.3)[1] == [] and a.sample(12.2)[0] is None  # formable there, not before
+    b = SampleAssembler()
+    for role in inputs:
+        b.buffers[role].add(0.0, inputs[role])
+    assert b.first_time(0.1) == 0.0  # on the grid already: not rounded up
+    assert b.ready(b.first_time(0.1))
+
+
 def test_covariance_ned_to_enu():
     from airdata_estimator.ros_inputs import covariance_ned_to_enu
     cov = np.array([[1.0, 0.1, 0.2], [0.1, 2.0, 0.3], [0.2, 0.3, 3.0]])  # N, E, D

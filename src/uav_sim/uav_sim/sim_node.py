@@ -79,6 +79,7 @@ class SimNode(Node):
                            sensors=sensor_config(g("sensors"), {"pitot_scale": g("pitot_scale")} if g("pitot_scale") > 0 else {}),
                            seed=g("seed"), rate=rate)
         self.sim = Simulator(self.airframe, scenario, config)
+        self._flying = False  # the sample at t = 0 has been published
         self.duration = scenario.duration if g("duration") < 0.0 else g("duration")
         self.rho = g("air_density") if g("air_density") > 0.0 else self.airframe.environment.rho
         self.shutdown_at_end = g("shutdown_at_end")
@@ -116,7 +117,10 @@ class SimNode(Node):
             if self.shutdown_at_end:
                 raise SystemExit(0)
             return
-        sample = self.sim.step()
+        # the first tick publishes the state at t = 0, as `simulate` logs it: the same seed gives
+        # the same readings (the sensors draw their noise in the same order) on both
+        sample = self.sim.step() if self._flying else self.sim.sample()
+        self._flying = True
         stamp = to_time(sample.t)
         self.pub_clock.publish(Clock(clock=stamp))
         self._publish(sample, stamp)
