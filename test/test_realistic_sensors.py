@@ -60,6 +60,7 @@ def test_the_log_does_not_reveal_the_fault_and_the_estimate_has_the_new_columns(
     for col in ("pitot_fault", "beta_valid", "stall_margin", "stall_margin_std", "airspeed_std", "beta_std"):
         assert col in rows[0]
     assert {r["pitot_fault"] for r in rows} == {"0", "1"} and {r["beta_valid"] for r in rows} <= {"0", "1"}
+    assert {r["wind_valid"] for r in rows} <= {"0", "1"} and 0.0 <= m["wind_valid"]["share_valid"] <= 1.0
     assert all(math.isfinite(float(r[c])) for r in rows for c in ("airspeed", "alpha_aero", "stall_margin",
                                                                   "stall_margin_std", "beta_std"))
     assert set(m["coverage_2sigma"]) >= {"airspeed_mps", "alpha_aero_deg", "alpha_wind_deg", "beta_deg"}

@@ -72,8 +72,23 @@ def estimate_and_score(path, settings, skip: float) -> dict:
     ev = evaluate(cols, truth, skip)
     late = cols["t"] >= 200.0
     return {"rmse": ev.rmse, "baselines": ev.baselines, "coverage": ev.coverage, "beta_valid": ev.beta_valid,
-            "pitot_fault": ev.pitot_fault, "coefficients": ev.coefficients,
+            "wind_valid": ev.wind_valid, "pitot_fault": ev.pitot_fault, "coefficients": ev.coefficients,
             "gamma_after_200s": float(np.median(cols["gamma"][late])) if late.any() else None}
+
+
+FLAGS = {"beta_deg": ("beta_valid", "deg"), "wind_n_mps": ("wind_valid", "n_mps"), "wind_e_mps": ("wind_valid", "e_mps")}
+
+
+def _earns_its_place(r: dict, key: str) -> bool:
+    """``key`` beats its baseline on flight ``r``, or it has a validity flag (FLAGS) and beats the
+    baseline on the ticks it flags valid (or flags none), with a 2-sigma coverage >= 90 %."""
+    if r["rmse"][key] < r["baselines"][key]:
+        return True
+    if key not in FLAGS or not r.get(FLAGS[key][0]):
+        return False
+    flag, suffix = r[FLAGS[key][0]], FLAGS[key][1]
+    valid_ok = flag["share_valid"] == 0.0 or flag[f"rmse_valid_{suffix}"] < flag[f"baseline_valid_{suffix}"]
+    return valid_ok and (r["coverage"].get(key) or 0.0) >= 0.9
 
 
 def _run(job):
@@ -125,6 +140,9 @@ def main(args: argparse.Namespace) -> int:
     bv = [r["beta_valid"] for r in acc if r["beta_valid"]]
     if bv:
         print(f"\nbeta_valid on {_mean_sd([100 * b['share_valid'] for b in bv])} % of the ticks")
+    wv = [r["wind_valid"] for r in acc if r["wind_valid"]]
+    if wv:
+        print(f"wind_valid on {_mean_sd([100 * w['share_valid'] for w in wv])} % of the ticks")
     gam = [r["gamma_after_200s"] for r in acc]
     eff = [r["coefficients"].get("gamma_effective_truth") for r in acc]
     va, raw = [r["rmse"]["airspeed_mps"] for r in acc], [r["baselines"]["airspeed_mps"] for r in acc]
@@ -138,6 +156,9 @@ def main(args: argparse.Namespace) -> int:
     err = [abs(g / GAMMA_TRUE - 1) for g in gam]
     print(f"- gamma within 2 % of {GAMMA_TRUE} after 200 s: {', '.join(f'{g:.4f}' for g in gam)} (worst "
           f"{100 * max(err):.1f} %; effective scale {_mean_sd(eff)}) -> {_verdict(max(err) <= 0.02)}")
+    lost = [f"{k} (seed {r['seed']})" for r in acc for k in KEYS if not _earns_its_place(r, k)]
+    print(f"- every output beats doing nothing, or is flagged invalid where it does not with a 2-sigma "
+          f"coverage >= 90 %: {_verdict(not lost)}" + (f" ({', '.join(lost)})" if lost else ""))
     faults = [r for r in results if r["kind"] == "fault"]
     print("\n| fault | seed | visible from s | detected at s | delay s | false alarms before | airspeed RMSE during m/s | raw pitot m/s |")
     print("|---|---|---|---|---|---|---|---|")

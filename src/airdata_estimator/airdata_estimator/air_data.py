@@ -39,7 +39,12 @@ with a standard deviation, a validity flag and the stall margin.
 
 ``beta_valid``: the estimate is valid and beta's standard deviation is at most
 ``Settings.beta_valid_std``: in straight flight the lateral wind is not observable, its
-uncertainty grows and the flag falls.
+uncertainty grows and the flag falls. ``wind_valid`` likewise for the total wind: the estimate
+is valid and the total wind's largest horizontal standard deviation (``horizontal_std``) is at
+most ``Settings.wind_valid_std`` (0.5 m/s). The same unseen lateral gust (at least sigma_v
+along body y; sigma_v = 0.138 W6 at 100 m) keeps it down in turbulence above about W6 = 3.5
+m/s: there the gust part of the total wind is not known to 0.5 m/s, and along the wings not
+better than doing nothing. The steady wind is not flagged by it.
 
 Divergence: the estimator never publishes a non-finite estimate, and it starts again from its
 prior (a fresh estimator, ``resets`` counted, ``reset_reason`` said) when its estimate is not
@@ -67,8 +72,10 @@ from .samples import (COLUMNS, Estimate, Sample, input_vector, measurement_vecto
 from .settings import Settings
 
 WIND_STD_COLUMNS = ("wind_n_std", "wind_e_std", "wind_d_std")  # the total wind's (NED, m/s)
-OUTPUT_COLUMNS = ("airspeed_std", "alpha_aero_std", "alpha_wind_std", "beta_std", "pitot_fault", "beta_valid",
-                  "stall_margin", "stall_margin_std", "stall_warning") + WIND_STD_COLUMNS
+# the outputs' columns in the order they were added (older estimate CSVs end after a group)
+OUTPUT_COLUMN_GROUPS = (("airspeed_std", "alpha_aero_std", "alpha_wind_std", "beta_std", "pitot_fault", "beta_valid",
+                         "stall_margin", "stall_margin_std", "stall_warning"), WIND_STD_COLUMNS, ("wind_valid",))
+OUTPUT_COLUMNS = sum(OUTPUT_COLUMN_GROUPS, ())
 ALL_COLUMNS = COLUMNS + OUTPUT_COLUMNS  # an estimate row then its outputs (AirData.full_row)
 
 
@@ -86,12 +93,13 @@ class AirData:
     stall_margin: float  # rad, alpha_aero - stall_alpha
     stall_margin_std: float  # rad
     stall_warning: bool
+    wind_valid: bool  # the total wind: valid and its horizontal standard deviation <= wind_valid_std
 
     def row(self) -> list[float]:
         """The values of OUTPUT_COLUMNS."""
         return [self.airspeed_std, self.alpha_aero_std, self.alpha_wind_std, self.beta_std,
                 float(self.pitot_fault), float(self.beta_valid), self.stall_margin, self.stall_margin_std,
-                float(self.stall_warning), *np.sqrt(np.diag(self.wind_cov))]
+                float(self.stall_warning), *np.sqrt(np.diag(self.wind_cov)), float(self.wind_valid)]
 
     def full_row(self) -> list[float]:
         """The values of ALL_COLUMNS."""
@@ -102,6 +110,12 @@ def wind_covariance(cov: np.ndarray) -> np.ndarray:
     """Covariance of the total wind v_s + v_t (NED) from that of (x, p) = (v_t, v_s, ...)."""
     A = np.hstack([np.eye(3), np.eye(3), np.zeros((3, 3))])
     return A @ cov @ A.T
+
+
+def horizontal_std(cov: np.ndarray) -> float:
+    """The largest standard deviation of a (3, 3) NED covariance's horizontal part, in any
+    direction (m/s): the root of the north-east block's largest eigenvalue."""
+    return math.sqrt(max(float(np.linalg.eigvalsh(np.asarray(cov, float)[:2, :2])[-1]), 0.0))
 
 
 def output_uncertainty(e: Estimate, sample: Sample, s: Settings) -> dict[str, float]:
@@ -219,4 +233,5 @@ class AirDataEstimator:
             beta_std=sd["beta"], wind_cov=sd["wind_cov"], pitot_fault=fault, pitot_status=self.monitor.status,
             beta_valid=bool(e.valid and sd["beta"] <= s.beta_valid_std),
             stall_margin=margin, stall_margin_std=sd["alpha_aero"],
-            stall_warning=bool(e.valid and margin + 2.0 * sd["alpha_aero"] > 0.0))
+            stall_warning=bool(e.valid and margin + 2.0 * sd["alpha_aero"] > 0.0),
+            wind_valid=bool(e.valid and horizontal_std(sd["wind_cov"]) <= s.wind_valid_std))

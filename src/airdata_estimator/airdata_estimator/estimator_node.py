@@ -399,7 +399,8 @@ class EstimatorNode(Node):
         air.wind_steady_covariance = cov_enu(P[3:6, 3:6])
         air.wind_turbulent_covariance = cov_enu(P[0:3, 0:3])
         air.wind_covariance = cov_enu(out.wind_cov)
-        air.airspeed_valid = air.alpha_valid = air.wind_valid = bool(est.valid)
+        air.airspeed_valid = air.alpha_valid = bool(est.valid)
+        air.wind_valid = out.wind_valid  # the total wind's horizontal std within wind_valid_std (air_data.py)
         air.beta_valid = out.beta_valid  # falls where the lateral wind is not observable (air_data.py)
         air.pitot_fault = out.pitot_fault
         air.stall_margin, air.stall_margin_variance = out.stall_margin, out.stall_margin_std ** 2

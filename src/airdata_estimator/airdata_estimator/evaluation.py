@@ -8,7 +8,8 @@ are shown for reference. The first ``skip`` seconds are left out, as the paper d
 Where the estimate has standard deviations (air_data.OUTPUT_COLUMNS, the steady wind's),
 the coverage of the 2-sigma band is the share of evaluated ticks whose error is within
 2 standard deviations (about 95 % if the standard deviation is right). Sideslip is also
-scored on the ticks flagged ``beta_valid`` only, against the baseline on the same ticks.
+scored on the ticks flagged ``beta_valid`` only, against the baseline on the same ticks, and
+the total wind's north and east components on the ticks flagged ``wind_valid``.
 With a ``pitot_fault`` column and the log's ``true_pitot`` (what a healthy pitot would read),
 pitot faults are scored: a fault is visible from the first second in which the reading
 (mean over 1 s) is off the healthy reading by more than ``VISIBLE_MPS`` or missing; detection
@@ -23,7 +24,7 @@ import pathlib
 import numpy as np
 
 from .flightlog import FlightLogError, read_columns
-from .air_data import OUTPUT_COLUMNS, WIND_STD_COLUMNS
+from .air_data import OUTPUT_COLUMN_GROUPS
 from .samples import COLUMNS, rotation_nb
 
 TRUTH = ("t", "true_wind_n", "true_wind_e", "true_wind_d", "true_airspeed", "true_alpha", "true_beta",
@@ -40,9 +41,8 @@ VISIBLE_MPS = 1.0  # m/s: a pitot fault is visible once the reading is this far 
 def read_estimate(path) -> dict[str, np.ndarray]:
     """The estimate's columns; the outputs' columns (air_data.OUTPUT_COLUMNS) when present."""
     cols, _ = read_columns(path, COLUMNS)
-    n_wind = len(WIND_STD_COLUMNS)
-    cols.update(_optional_columns(path, OUTPUT_COLUMNS[:-n_wind]))  # none: written before the outputs existed
-    cols.update(_optional_columns(path, OUTPUT_COLUMNS[-n_wind:]))  # none: before the wind's standard deviations
+    for group in OUTPUT_COLUMN_GROUPS:  # a group missing: written before it existed
+        cols.update(_optional_columns(path, group))
     return cols
 
 
@@ -79,11 +79,24 @@ class Evaluation:
     coverage: dict[str, float] = dataclasses.field(default_factory=dict)  # share within 2 sigma
     beta_valid: dict[str, float] = dataclasses.field(default_factory=dict)
     pitot_fault: dict[str, float | None] = dataclasses.field(default_factory=dict)
+    wind_valid: dict[str, float] = dataclasses.field(default_factory=dict)
 
     def as_json(self) -> dict:
         return {"skip_s": self.skip_s, "rmse": self.rmse, "baselines": self.baselines,
                 "coefficients": self.coefficients, "ticks_evaluated": self.n_ticks,
-                "coverage_2sigma": self.coverage, "beta_valid": self.beta_valid, "pitot_fault": self.pitot_fault}
+                "coverage_2sigma": self.coverage, "beta_valid": self.beta_valid, "pitot_fault": self.pitot_fault,
+                "wind_valid": self.wind_valid}
+
+
+def _on_flagged(flag: np.ndarray, keep: np.ndarray, err: dict, base: dict, names: dict[str, str]) -> dict[str, float]:
+    """share_valid, and per quantity (``names``: metric -> key suffix) the RMSE on the flagged
+    ticks (``rmse_valid_<suffix>``) beside the baseline's on the same ticks (``baseline_valid_<suffix>``)."""
+    on = keep & (flag > 0.5)
+    out = {"share_valid": float(on.sum() / max(keep.sum(), 1))}
+    for metric, suffix in names.items():
+        out[f"rmse_valid_{suffix}"] = _rmse(err[metric][on])
+        out[f"baseline_valid_{suffix}"] = _rmse(base[metric][on])
+    return out
 
 
 def evaluate(est: dict[str, np.ndarray], truth: dict[str, np.ndarray], skip_s: float = 100.0,
@@ -139,11 +152,9 @@ def evaluate(est: dict[str, np.ndarray], truth: dict[str, np.ndarray], skip_s: f
             e, sd = err[k][keep], est[std_name][keep] * scale
             ok = np.isfinite(e) & np.isfinite(sd)
             coverage[k] = float(np.mean(np.abs(e[ok]) <= 2.0 * sd[ok])) if ok.any() else float("nan")
-    beta_valid: dict[str, float] = {}
-    if "beta_valid" in est:
-        flag = keep & (est["beta_valid"] > 0.5)
-        beta_valid = {"share_valid": float(flag.sum() / max(keep.sum(), 1)),
-                      "rmse_valid_deg": _rmse(err["beta_deg"][flag]), "baseline_valid_deg": _rmse(base["beta_deg"][flag])}
+    beta_valid = _on_flagged(est["beta_valid"], keep, err, base, {"beta_deg": "deg"}) if "beta_valid" in est else {}
+    wind_valid = (_on_flagged(est["wind_valid"], keep, err, base, {"wind_n_mps": "n_mps", "wind_e_mps": "e_mps"})
+                  if "wind_valid" in est else {})
     if "true_pitot" in tr:
         ur = tr["true_airspeed"] * np.cos(tr["true_alpha"]) * np.cos(tr["true_beta"])
         healthy = keep & (np.abs(tr["pitot"] - tr["true_pitot"]) < VISIBLE_MPS)
@@ -156,7 +167,7 @@ def evaluate(est: dict[str, np.ndarray], truth: dict[str, np.ndarray], skip_s: f
     series = {"t": t, **{f"err_{k}": v for k, v in err.items()}, "wind_err_body": body_err.reshape(-1, 3),
               **{k: est[k] for k in ("kcl0", "kclalpha", "gamma", "kcl0_std", "kclalpha_std", "gamma_std")}}
     return Evaluation(skip_s, rmse, baselines, coefficients, int(keep.sum()), series, coverage, beta_valid,
-                      pitot_fault)
+                      pitot_fault, wind_valid)
 
 
 def _pitot_fault_scores(t, est, tr, err) -> dict[str, float | None]:
@@ -204,6 +215,13 @@ def format_table(ev: Evaluation, label: str = "estimate") -> str:
         verdict = "beats" if b["rmse_valid_deg"] < b["baseline_valid_deg"] else "LOSES to"
         lines.append(f"beta_valid on {100 * b['share_valid']:.0f} % of the ticks; there beta RMSE "
                      f"{b['rmse_valid_deg']:.3f} deg against the baseline's {b['baseline_valid_deg']:.3f} ({verdict} doing nothing)")
+    if ev.wind_valid:
+        w = ev.wind_valid
+        parts = [f"{a} {w[f'rmse_valid_{a}_mps']:.3f} m/s against {w[f'baseline_valid_{a}_mps']:.3f} ("
+                 f"{'beats' if w[f'rmse_valid_{a}_mps'] < w[f'baseline_valid_{a}_mps'] else 'LOSES to'} doing nothing)"
+                 for a in "ne"] if w["share_valid"] > 0.0 else ["no tick to score"]
+        lines.append(f"wind_valid on {100 * w['share_valid']:.0f} % of the ticks; there the total wind RMSE "
+                     + ", ".join(parts))
     if ev.pitot_fault:
         f = ev.pitot_fault
         if f["visible_from_s"] is None:

@@ -100,6 +100,10 @@ class Settings:
     # Added in quadrature to alpha_aero's standard deviation (and the stall margin's). 0: off.
     alpha_aero_std_floor: float = 0.0
     beta_valid_std: float = 0.0349  # rad (2 deg): beta_valid falls above this standard deviation
+    # m/s: wind_valid falls when the total wind's horizontal standard deviation (its largest, in
+    # any direction) exceeds this: mostly the lateral gust no sensor sees (air_data.py). 0.5 m/s
+    # is the accuracy the realistic-sensors issue asks of the horizontal wind.
+    wind_valid_std: float = 0.5
     # Pitot monitor (pitot_monitor.py): e = Va_pitot / Va_lift - 1 smoothed over tau (s), minus its
     # long-term mean (over bias_tau, s): above the threshold for fault_time (s) declares a fault,
     # below half of it for clear_time (s) clears it.
@@ -144,7 +148,7 @@ class Settings:
             raise SettingsError("'alpha_aero_std_floor' must be in [0, 0.2) rad")
         if any(not v >= 0.0 for v in self.attitude_std):
             raise SettingsError("'attitude_std' must be non-negative")
-        for name in ("beta_valid_std", "pitot_fault_threshold", "pitot_fault_tau", "pitot_bias_tau", "pitot_clear_time"):
+        for name in ("beta_valid_std", "wind_valid_std", "pitot_fault_threshold", "pitot_fault_tau", "pitot_bias_tau", "pitot_clear_time"):
             if not getattr(self, name) > 0.0:
                 raise SettingsError(f"'{name}' must be positive")
         if not (self.divergence_threshold >= 0.0 and self.divergence_time > 0.0):

@@ -179,17 +179,45 @@ def test_the_published_wind_covariance_holds_the_unseen_errors_in_body_axes():
     # and the estimate CSV's wind_*_std are its diagonal's square roots
     air = AirDataEstimator("mhe", s)
     out = air.step(_sample(0.0))
-    assert out.row()[-3:] == pytest.approx(np.sqrt(np.diag(out.wind_cov)).tolist())
+    assert out.row()[-4:-1] == pytest.approx(np.sqrt(np.diag(out.wind_cov)).tolist())
+
+
+def test_horizontal_std_is_the_largest_in_any_direction():
+    from airdata_estimator.air_data import horizontal_std
+    c, s_ = math.cos(0.5), math.sin(0.5)
+    R = np.array([[c, -s_, 0.0], [s_, c, 0.0], [0.0, 0.0, 1.0]])
+    C = R @ np.diag([0.25, 1.0, 9.0]) @ R.T  # 0.5 and 1 m/s in rotated horizontal axes, 3 m/s down
+    assert horizontal_std(C) == pytest.approx(1.0) and np.sqrt(C[0, 0]) < 1.0 and np.sqrt(C[1, 1]) < 1.0
+
+
+@pytest.mark.parametrize("w6, valid", [("6", False), ("1", True)])
+def test_wind_valid_falls_where_the_lateral_gust_is_not_known_to_wind_valid_std(w6, valid):
+    """wind_valid: a valid estimate whose total wind has a horizontal standard deviation within
+    wind_valid_std (0.5 m/s). In W6 = 6 m/s turbulence the unseen lateral gust alone (sigma_v
+    0.83 m/s at 100 m) keeps it down; at W6 = 1 (0.14 m/s) it rises once the estimate is valid."""
+    from airdata_estimator.air_data import horizontal_std
+    s = load_settings("default", turbulence_w6=w6)
+    assert s.wind_valid_std == 0.5
+    air = AirDataEstimator("mhe", s)
+    outs = [air.step(_sample(0.1 * k)) for k in range(40)]
+    for out in outs:
+        assert out.wind_valid == (out.estimate.valid and horizontal_std(out.wind_cov) <= 0.5)
+        assert out.row()[-1] == float(out.wind_valid)
+    assert not outs[0].estimate.valid and not outs[0].wind_valid
+    assert outs[-1].estimate.valid and outs[-1].wind_valid == valid
 
 
 def test_an_estimate_without_the_newer_columns_still_reads(tmp_path):
-    """evaluate reads estimates written before the outputs or the wind's standard deviations existed."""
-    from airdata_estimator.air_data import ALL_COLUMNS, WIND_STD_COLUMNS
+    """evaluate reads estimates written before the outputs, the wind's standard deviations or
+    wind_valid existed."""
+    from airdata_estimator.air_data import ALL_COLUMNS, OUTPUT_COLUMN_GROUPS
     from airdata_estimator.evaluation import read_estimate
     from airdata_estimator.samples import COLUMNS
     air = AirDataEstimator("mhe", load_settings("default"))
     rows = [air.step(_sample(0.1 * k)).full_row() for k in range(3)]
-    for names in (ALL_COLUMNS[:-len(WIND_STD_COLUMNS)], COLUMNS):
+    older = [COLUMNS + sum(OUTPUT_COLUMN_GROUPS[:k], ()) for k in range(len(OUTPUT_COLUMN_GROUPS) + 1)]
+    assert older[-1] == ALL_COLUMNS
+    for names in older:
         path = tmp_path / f"est{len(names)}.csv"
         path.write_text(",".join(names) + "\n" + "\n".join(",".join(repr(v) for v in r[:len(names)]) for r in rows) + "\n")
         cols = read_estimate(path)

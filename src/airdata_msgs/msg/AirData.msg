@@ -36,7 +36,10 @@ geometry_msgs/Vector3 wind_turbulent
 float64[9] wind_turbulent_covariance
 
 # Validity: false where the quantity is not observable or the estimator is not converged;
-# consumers should then not act on it.
+# consumers should then not act on it. beta_valid and wind_valid fall where the lateral gust
+# no sensor sees makes beta's standard deviation exceed the estimator's beta_valid_std (2 deg)
+# or the total wind's horizontal one exceed wind_valid_std (0.5 m/s); wind_steady is not
+# covered by wind_valid.
 bool airspeed_valid
 bool alpha_valid
 bool beta_valid

@@ -1,0 +1,45 @@
+"""evaluation.py on hand-made series: the flagged-tick scores against their definitions."""
+import numpy as np
+import pytest
+
+from airdata_estimator.evaluation import evaluate, format_table
+from airdata_estimator.samples import COLUMNS
+
+
+def _series(n=3000, seed=4):
+    rng = np.random.default_rng(seed)
+    t = 0.1 * np.arange(n)
+    gust_n = 0.6 * rng.standard_normal(n)
+    truth = {"t": t, "true_wind_n": gust_n, "true_wind_e": np.full(n, -6.0), "true_wind_d": np.zeros(n),
+             "true_airspeed": np.full(n, 18.0), "true_alpha": np.full(n, 0.05), "true_beta": np.zeros(n),
+             "roll": np.zeros(n), "pitch": np.full(n, 0.05), "yaw": np.full(n, np.pi / 2), "vn": np.zeros(n),
+             "ve": np.full(n, 12.0), "vd": np.zeros(n), "pitot": np.full(n, 18.0)}
+    est = {c: np.zeros(n) for c in COLUMNS}
+    est.update(t=t, airspeed=np.full(n, 18.0), alpha_aero=np.full(n, 0.05), alpha_wind=np.full(n, 0.05),
+               wind_n=gust_n + 0.8 * rng.standard_normal(n), wind_e=np.full(n, -5.9), gamma=np.ones(n))
+    est["wind_valid"] = (np.arange(n) % 3 == 0).astype(float)  # a third of the ticks
+    return est, truth
+
+
+def test_the_total_wind_is_scored_on_the_wind_valid_ticks_beside_the_baseline_there():
+    est, truth = _series()
+    ev = evaluate(est, truth, skip_s=100.0)
+    keep = est["t"] >= 100.0 - 1e-9
+    on = keep & (est["wind_valid"] > 0.5)
+    w = ev.wind_valid
+    assert w["share_valid"] == pytest.approx(on.sum() / keep.sum())
+    rms = lambda v: float(np.sqrt(np.mean(v ** 2)))  # noqa: E731
+    assert w["rmse_valid_n_mps"] == pytest.approx(rms((est["wind_n"] - truth["true_wind_n"])[on]))
+    assert w["baseline_valid_n_mps"] == pytest.approx(rms(truth["true_wind_n"][on]))
+    assert w["rmse_valid_e_mps"] == pytest.approx(0.1) and w["baseline_valid_e_mps"] == pytest.approx(6.0)
+    # the north gust estimate with 0.8 m/s noise on a 0.6 m/s gust loses to zero, east beats it
+    text = format_table(ev)
+    assert "wind_valid on 33 % of the ticks; there the total wind RMSE n 0.7" in text
+    assert "(LOSES to doing nothing), e 0.100 m/s against 6.000 (beats doing nothing)" in text
+    assert ev.as_json()["wind_valid"] == w
+
+
+def test_no_wind_valid_column_no_wind_valid_score():
+    est, truth = _series()
+    del est["wind_valid"]
+    assert evaluate(est, truth).wind_valid == {}
