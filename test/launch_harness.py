@@ -50,6 +50,7 @@ def ros_environment(domain_id: int) -> dict[str, str]:
         ROS_DOMAIN_ID=str(domain_id),
         ROS_AUTOMATIC_DISCOVERY_RANGE="LOCALHOST",
         PYTHONUNBUFFERED="1",
+        PYTHONFAULTHANDLER="1",  # a hang killed at shutdown leaves its threads' stacks (shutdown)
         RCUTILS_COLORIZED_OUTPUT="0",
     )
     return env
@@ -122,8 +123,14 @@ class ManagedProcess:
                 self.popen.wait(timeout)
             except subprocess.TimeoutExpired:
                 self.killed = True
-                self.popen.kill()
-                self.popen.wait(5)
+                # SIGABRT first: with PYTHONFAULTHANDLER (ros_environment) a hung Python process
+                # writes every thread's stack to its stderr, which the failure then shows
+                self.popen.send_signal(signal.SIGABRT)
+                try:
+                    self.popen.wait(5)
+                except subprocess.TimeoutExpired:
+                    self.popen.kill()
+                    self.popen.wait(5)
         self._out.close()
         self._err.close()
         return self.popen.returncode
@@ -146,7 +153,7 @@ class ManagedProcess:
         if problems:
             raise AssertionError(f"{self.name} ({' '.join(self.cmd)}): {'; '.join(problems)}\n{self._tail()}")
 
-    def _tail(self, lines: int = 30) -> str:
+    def _tail(self, lines: int = 60) -> str:
         text = self.output().splitlines()[-lines:]
         return "\n".join(f"  | {line}" for line in text)
 

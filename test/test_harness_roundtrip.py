@@ -106,6 +106,8 @@ def test_post_shutdown_checks_can_fail(launch, mode, expected):
     proc.shutdown(timeout=2.0)
     with pytest.raises(AssertionError, match=expected):
         proc.assert_clean_exit()
+    if mode == "ignore_sigint":  # the hung process was aborted and left where it hung
+        assert "most recent call first" in proc.stderr() and "faulty_node.py" in proc.stderr()
     with pytest.raises(AssertionError, match="post-shutdown checks failed"):
         proc.expect_clean = True
         try:
