@@ -119,8 +119,8 @@ class ManagedProcess:
     def shutdown(self, sig: int = signal.SIGINT, timeout: float = 15.0) -> int:
         """Send ``sig`` if still running, wait up to ``timeout`` s; once more if it is still
         there (as a user presses Ctrl-C twice: rclpy now and then misses the wake-up of a
-        SIGINT, and the node sits in its wait set; once in each of three CI runs on
-        2026-12-13: estimator_node twice, the trivial echo_node once), with a pytest warning; kill if it hangs."""
+        SIGINT, and the node sits in its wait set; once in each of four CI runs on
+        2026-12-13: estimator_node three times, the trivial echo_node once), with a pytest warning; kill if it hangs."""
         if self.is_running():
             self.popen.send_signal(sig)
             try:
