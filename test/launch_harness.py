@@ -27,7 +27,6 @@ import re
 import signal
 import subprocess
 import time
-import warnings
 from typing import Callable
 
 from cmd_run import resolve_executable  # tools/: the resolution `./airdata run` uses, as ros2 run
@@ -117,22 +116,13 @@ class ManagedProcess:
             raise WaitTimeout(f"{self.name} still running after {timeout} s") from None
 
     def shutdown(self, sig: int = signal.SIGINT, timeout: float = 15.0) -> int:
-        """Send ``sig`` if still running, wait up to ``timeout`` s; once more if it is still
-        there (as a user presses Ctrl-C twice: rclpy now and then misses the wake-up of a
-        SIGINT, and the node sits in its wait set; once in each of four CI runs on
-        2026-12-13: estimator_node three times, the trivial echo_node once), with a pytest warning; kill if it hangs."""
+        """Send ``sig`` if still running, wait up to ``timeout`` s, kill if it hangs."""
         if self.is_running():
             self.popen.send_signal(sig)
             try:
                 self.popen.wait(timeout)
             except subprocess.TimeoutExpired:
-                self.popen.send_signal(sig)
-                try:
-                    self.popen.wait(max(timeout / 3.0, 1.0))
-                    warnings.warn(f"{self.name} exited only on a second {signal.Signals(sig).name}")
-                except subprocess.TimeoutExpired:
-                    self.killed = True
-            if self.killed:
+                self.killed = True
                 # SIGABRT first: with PYTHONFAULTHANDLER (ros_environment) a hung Python process
                 # writes every thread's stack to its stderr, which the failure then shows
                 self.popen.send_signal(signal.SIGABRT)

@@ -92,14 +92,6 @@ def test_airdata_run_forwards_ros_args(launch, ros):
     proc.assert_clean_exit()
 
 
-def test_a_missed_first_sigint_gets_a_second_with_a_warning(launch):
-    proc = launch.start([sys.executable, str(HELPERS / "faulty_node.py"), "miss_one_sigint"], name="miss_one")
-    proc.wait_for_output("faulty_node ready")
-    with pytest.warns(UserWarning, match="exited only on a second SIGINT"):
-        proc.shutdown(timeout=1.0)
-    proc.assert_clean_exit()
-
-
 @pytest.mark.parametrize("mode, expected", [
     ("traceback", "a Python traceback on stderr"),
     ("exit3", "exit code 3"),

@@ -1,7 +1,7 @@
 """Test helper: subscribes airdata_msgs/AirData on `ping`, republishes it on `pong` with
 airspeed + 1 m/s, so a round trip proves the message crossed a process boundary both ways."""
 import rclpy
-from rclpy.executors import ExternalShutdownException
+from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
 from rclpy.node import Node
 
 from airdata_msgs.msg import AirData
@@ -23,7 +23,10 @@ def main() -> None:
     rclpy.init()
     node = EchoNode()
     try:
-        rclpy.spin(node)
+        executor = SingleThreadedExecutor()
+        executor.add_node(node)
+        while rclpy.ok():  # bounded waits: SIGINT shuts the context down even when rclpy misses
+            executor.spin_once(timeout_sec=0.5)  # waking the wait set (seen in CI, 2026-12-13)
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
     except Exception:

@@ -1,6 +1,6 @@
 """Test helper: a process that exits badly, to show the post-shutdown checks can fail.
 
-usage: faulty_node.py traceback|exit3|ignore_sigint|miss_one_sigint
+usage: faulty_node.py traceback|exit3|ignore_sigint
 """
 import signal
 import sys
@@ -18,8 +18,3 @@ if mode == "ignore_sigint":
     signal.signal(signal.SIGINT, signal.SIG_IGN)
     while True:
         time.sleep(0.1)
-if mode == "miss_one_sigint":  # as an rclpy node that missed the wake-up of the first SIGINT
-    seen = []
-    signal.signal(signal.SIGINT, lambda *_: seen.append(1))
-    while len(seen) < 2:
-        time.sleep(0.05)

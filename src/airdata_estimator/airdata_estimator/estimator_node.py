@@ -56,7 +56,7 @@ import numpy as np
 import rclpy
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from geometry_msgs.msg import PointStamped, QuaternionStamped, TwistStamped, TwistWithCovarianceStamped
-from rclpy.executors import ExternalShutdownException
+from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
 from rclpy.node import Node
 from rclpy.qos import qos_profile_sensor_data
 from sensor_msgs.msg import FluidPressure, Imu
@@ -524,7 +524,10 @@ def main(args=None) -> None:
     node, code = None, 0
     try:
         node = EstimatorNode()
-        rclpy.spin(node)
+        executor = SingleThreadedExecutor()
+        executor.add_node(node)
+        while rclpy.ok():  # bounded waits: SIGINT shuts the context down even when rclpy misses
+            executor.spin_once(timeout_sec=0.5)  # waking the wait set (seen in CI, 2026-12-13)
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
     except Exception as exc:

@@ -24,7 +24,7 @@ import math
 import sys
 
 import rclpy
-from rclpy.executors import ExternalShutdownException
+from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
 from rclpy.node import Node
 from rclpy.qos import QoSProfile, qos_profile_sensor_data
 from builtin_interfaces.msg import Time
@@ -191,7 +191,10 @@ def main(args=None) -> None:
     node, code = None, 0
     try:
         node = SimNode()
-        rclpy.spin(node)
+        executor = SingleThreadedExecutor()
+        executor.add_node(node)
+        while rclpy.ok():  # bounded waits: SIGINT shuts the context down even when rclpy misses
+            executor.spin_once(timeout_sec=0.5)  # waking the wait set (seen in CI, 2026-12-13)
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
     except SystemExit as end:  # shutdown_at_end
