@@ -289,15 +289,11 @@ class EstimatorNode(Node):
         the latency is then the solve, not ``input_delay``; the first is the earliest time all
         inputs reach (``first_time``). The timer stays the fallback for late, missing or stale
         inputs (zero-order hold, the pitot timeout; a pitot that never sends)."""
-        if math.isfinite(self._last_sample_t):
-            t = self._last_sample_t + self.period
-        else:  # the grid starts at the first time every input reaches (else the timer starts it)
-            t = self.assembler.first_time(self.period)
-            if t is None:
-                return
-        if not self.assembler.ready(round(t, 9)):
+        starting = not math.isfinite(self._last_sample_t)  # the grid starts at the first time every input reaches
+        t = self.assembler.first_time(self.period) if starting else self._last_sample_t + self.period
+        if t is None or not self.assembler.ready(round(t, 9)):
             return
-        if not math.isfinite(self._last_sample_t):
+        if starting:
             self._last_sample_t = t - self.period
         if self._ready_mark[0] != round(t, 9):  # when the next sample became formable: latency from here
             self._ready_mark = (round(t, 9), time.monotonic())
