@@ -7,7 +7,8 @@ latency, stepped through the pitot monitor and the MHE, evaluated against its tr
 
 - accuracy: ``--seeds`` fault-free 700 s flights from ``--first-seed`` (default 5 from seed
   3: seeds 1 and 2 chose the preset), first ``--skip`` seconds left out; RMSE beside the
-  trivial baselines, the 2-sigma coverage of every output with a standard deviation,
+  trivial baselines (the total wind's and the steady wind's, the steady wind also as a
+  horizontal vector), the 2-sigma coverage of every output with a standard deviation,
   gamma after 200 s against the true scale 1.15 and against the effective scale
   (u_r over the healthy reading: the pitot's 0.3 m/s offset makes it 1.128 at 18 m/s);
 - faults: each of pitot_blocked, pitot_drift, pitot_dropout at ``--fault-at`` s on the
@@ -28,7 +29,11 @@ import sys
 import tempfile
 import time
 
-KEYS = ("alpha_aero_deg", "alpha_wind_deg", "beta_deg", "airspeed_mps", "wind_n_mps", "wind_e_mps")
+OUTPUTS = ("alpha_aero_deg", "alpha_wind_deg", "beta_deg", "airspeed_mps", "wind_n_mps", "wind_e_mps")  # wind: total
+# the steady wind too, in the table: per axis against no wind, which is exact on an axis the
+# simulated steady wind does not have (north here); the rule "beats doing nothing" takes it as
+# a horizontal vector instead (printed below the table)
+KEYS = OUTPUTS + ("wind_s_n_mps", "wind_s_e_mps")
 FAULTS = ("pitot_blocked", "pitot_drift", "pitot_dropout")
 GAMMA_TRUE = 1.15
 
@@ -137,6 +142,12 @@ def main(args: argparse.Namespace) -> int:
         cov = [r["coverage"].get(k) for r in acc]
         beats = sum(o < b for o, b in zip(ours, base))
         print(f"| {k} | {_mean_sd(ours)} | {_mean_sd(base)} | {_mean_sd(cov)} | beats doing nothing on {beats}/{len(acc)} |")
+    hor = lambda d: (d["wind_s_n_mps"] ** 2 + d["wind_s_e_mps"] ** 2) ** 0.5  # noqa: E731  RMS of the vector error
+    steady, no_wind = [hor(r["rmse"]) for r in acc], [hor(r["baselines"]) for r in acc]
+    steady_beats = sum(o < b for o, b in zip(steady, no_wind))
+    print(f"\nsteady wind as a horizontal vector: {_mean_sd(steady)} m/s RMS against no wind's {_mean_sd(no_wind)} "
+          f"(beats doing nothing on {steady_beats}/{len(acc)}; the simulated steady wind has no north component, "
+          "so per axis no wind is exact there)")
     bv = [r["beta_valid"] for r in acc if r["beta_valid"]]
     if bv:
         print(f"\nbeta_valid on {_mean_sd([100 * b['share_valid'] for b in bv])} % of the ticks")
@@ -153,10 +164,13 @@ def main(args: argparse.Namespace) -> int:
     print(f"- alpha_aero <= 0.5 deg: worst {max(al):.3f} -> {_verdict(max(al) <= 0.5)}")
     wind = [max(r["rmse"]["wind_n_mps"], r["rmse"]["wind_e_mps"]) for r in acc]
     print(f"- horizontal wind <= 0.5 m/s per axis: worst {max(wind):.3f} -> {_verdict(max(wind) <= 0.5)}")
+    worst_steady = max(max(r["rmse"]["wind_s_n_mps"], r["rmse"]["wind_s_e_mps"]) for r in acc)
+    print(f"  (the total wind, steady + gust; the steady wind alone, for reference: worst {worst_steady:.3f} m/s per axis)")
     err = [abs(g / GAMMA_TRUE - 1) for g in gam]
     print(f"- gamma within 2 % of {GAMMA_TRUE} after 200 s: {', '.join(f'{g:.4f}' for g in gam)} (worst "
           f"{100 * max(err):.1f} %; effective scale {_mean_sd(eff)}) -> {_verdict(max(err) <= 0.02)}")
-    lost = [f"{k} (seed {r['seed']})" for r in acc for k in KEYS if not _earns_its_place(r, k)]
+    lost = [f"{k} (seed {r['seed']})" for r in acc for k in OUTPUTS if not _earns_its_place(r, k)]
+    lost += [f"steady wind (seed {r['seed']})" for r, o, b in zip(acc, steady, no_wind) if not o < b]
     print(f"- every output beats doing nothing, or is flagged invalid where it does not with a 2-sigma "
           f"coverage >= 90 %: {_verdict(not lost)}" + (f" ({', '.join(lost)})" if lost else ""))
     faults = [r for r in results if r["kind"] == "fault"]

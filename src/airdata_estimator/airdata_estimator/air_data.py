@@ -21,7 +21,9 @@ with a standard deviation, a validity flag and the stall margin.
      roll error (w^b sigma_roll / Va). The body-y turbulence is seen by no sensor of the model
      (the pitot sees body x, f_z body z), so its error is its prior: the variance along body y
      is at least the Dryden sigma_v^2 at the altitude (model.turbulence_intensity with the
-     settings' W6), however small the arrival covariance has become;
+     settings' W6), however small the arrival covariance has become; plus
+     ``Settings.wind_s_std_floor`` squared, the steady wind's unseen error (below), across the
+     flight path;
    - alpha from the wind triangle (eq. 2): wind and GNSS terms, plus the pitch error
      (u^b sigma_pitch / Va);
    - alpha from the aerodynamic model (eq. 1 inverted): f_z (variance R_normal[0], the
@@ -30,9 +32,16 @@ with a standard deviation, a validity flag and the stall margin.
      covariance does not see (real: 0.43 deg);
    - the total wind (``AirData.wind_cov``: the node's ``airdata/wind`` covariance, the
      CSV's ``wind_*_std``): C_w plus, in body axes, the same unseen errors: at least sigma_v^2
-     along body y (the lateral gust), (Va gamma_std_floor)^2 along x, (Va
-     alpha_aero_std_floor)^2 along z (C_w alone, the arrival covariance's, gave 0.1-0.2 m/s
+     along body y (the lateral gust) plus wind_s_std_floor^2, (Va gamma_std_floor)^2 along x,
+     (Va alpha_aero_std_floor)^2 along z (C_w alone, the arrival covariance's, gave 0.1-0.2 m/s
      against 0.4-0.75 m/s errors on realistic flights);
+   - the steady wind as published (``AirData.estimate.cov``: the CSV's ``wind_s_*_std``, the
+     node's ``wind_steady_covariance``): the estimator's covariance plus
+     ``Settings.wind_s_std_floor`` squared on north and east (``with_steady_wind_floor``): the
+     long-period gust and the mean AHRS heading error, which the steady wind absorbs and the
+     arrival covariance does not hold (real: 0.31 m/s against a median 0.05 m/s of its own).
+     The outputs above take the estimator's covariance and add the floor across the flight
+     path only: along it the same error is the pitot scale's (gamma_std_floor), not twice;
    - stall margin = alpha_aero - stall_alpha (rad; negative below the stall angle), the
      standard deviation of alpha_aero; ``stall_warning`` when alpha's 2-sigma upper bound
      passes the stall angle.
@@ -112,6 +121,19 @@ def wind_covariance(cov: np.ndarray) -> np.ndarray:
     return A @ cov @ A.T
 
 
+def with_steady_wind_floor(e: Estimate, floor: float) -> Estimate:
+    """``e`` with floor^2 (m/s)^2 added to the steady wind's north and east variances
+    (``Settings.wind_s_std_floor``): the covariance as published. The outputs'
+    (output_uncertainty) take the estimator's own covariance and add the floor across the
+    flight path only: along it the same error is the pitot scale's (gamma_std_floor)."""
+    if floor <= 0.0:
+        return e
+    cov = np.array(e.cov, float)
+    cov[3, 3] += floor ** 2
+    cov[4, 4] += floor ** 2
+    return dataclasses.replace(e, cov=cov)
+
+
 def horizontal_std(cov: np.ndarray) -> float:
     """The largest standard deviation of a (3, 3) NED covariance's horizontal part, in any
     direction (m/s): the root of the north-east block's largest eigenvalue."""
@@ -133,7 +155,8 @@ def output_uncertainty(e: Estimate, sample: Sample, s: Settings) -> dict[str, fl
     C_b = C_wb + sd_gnss2 * np.eye(3)  # covariance of v_r in body axes (the GNSS noise is isotropic)
     sigma_v = float(np.asarray(turbulence_intensity(sample.h, s.w6(e.p[0:3]))).ravel()[1])
     C_beta = C_b.copy()
-    C_beta[1, 1] = max(C_beta[1, 1], sigma_v ** 2 + sd_gnss2)  # the unobserved lateral gust
+    lateral = s.wind_s_std_floor ** 2  # the steady wind's unseen error across the flight path
+    C_beta[1, 1] = max(C_beta[1, 1], sigma_v ** 2 + sd_gnss2) + lateral  # + the unobserved lateral gust
     g_va = vr_b / Va
     var_va = float(g_va @ C_b @ g_va) + (Va * s.gamma_std_floor) ** 2  # + the pitot scale's unseen error
     # beta = asin(v_y / Va): d beta = (e_y - sin(beta) g_va) / (Va cos(beta)) . d v_r
@@ -160,7 +183,7 @@ def output_uncertainty(e: Estimate, sample: Sample, s: Settings) -> dict[str, fl
     # body z (Va alpha_aero_std_floor: an alpha offset is a vertical-gust offset)
     C_wb = C_wb.copy()
     C_wb[0, 0] += (Va * s.gamma_std_floor) ** 2
-    C_wb[1, 1] = max(C_wb[1, 1], sigma_v ** 2)
+    C_wb[1, 1] = max(C_wb[1, 1], sigma_v ** 2) + lateral
     C_wb[2, 2] += (Va * s.alpha_aero_std_floor) ** 2
     wind_cov = R.T @ C_wb @ R
     return {"airspeed": math.sqrt(var_va), "beta": math.sqrt(var_beta), "alpha_wind": math.sqrt(var_alpha_wind),
@@ -227,6 +250,7 @@ class AirDataEstimator:
             e = self.core.step(core_sample)  # the fresh prior's first (invalid) estimate: finite
         self.last = e
         sd = output_uncertainty(e, sample, s)
+        e = with_steady_wind_floor(e, s.wind_s_std_floor)  # as published (after the outputs: no double count)
         margin = e.alpha_aero - s.stall_alpha
         return AirData(
             estimate=e, airspeed_std=sd["airspeed"], alpha_aero_std=sd["alpha_aero"], alpha_wind_std=sd["alpha_wind"],

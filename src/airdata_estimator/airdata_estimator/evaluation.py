@@ -4,6 +4,8 @@ Every figure stands beside the RMSE of doing nothing for the same quantity, comp
 the same log's sensor columns: sideslip = 0; airspeed = the pitot reading; alpha = pitch
 minus the GNSS flight-path angle (no wind); wind = 0. The paper's figures (seed V, Fig. 8-10)
 are shown for reference. The first ``skip`` seconds are left out, as the paper does.
+Where the log has the simulator's steady wind (``true_wind_s_*``), the estimate's steady wind
+is scored too (``wind_s_*_mps``, beside no wind), in the results only: the table is the total's.
 
 Where the estimate has standard deviations (air_data.OUTPUT_COLUMNS, the steady wind's),
 the coverage of the 2-sigma band is the share of evaluated ticks whose error is within
@@ -143,9 +145,11 @@ def evaluate(est: dict[str, np.ndarray], truth: dict[str, np.ndarray], skip_s: f
     if reference:
         coefficients.update(reference)
     coverage: dict[str, float] = {}
-    if "true_wind_s_n" in tr:
+    if "true_wind_s_n" in tr:  # the steady wind against the simulator's, beside "no wind"
         for axis in "ned":
-            err[f"wind_s_{axis}_mps"] = est[f"wind_s_{axis}"] - tr[f"true_wind_s_{axis}"]
+            k = f"wind_s_{axis}_mps"
+            err[k] = est[f"wind_s_{axis}"] - tr[f"true_wind_s_{axis}"]
+            rmse[k], baselines[k] = _rmse(err[k][keep]), _rmse(tr[f"true_wind_s_{axis}"][keep])
     for k, std_name in COVERED.items():
         if std_name in est and k in err:
             scale = deg if k.endswith("_deg") else 1.0

@@ -99,6 +99,13 @@ class Settings:
     # not separate them), which stays for a whole flight and differs from flight to flight.
     # Added in quadrature to alpha_aero's standard deviation (and the stall margin's). 0: off.
     alpha_aero_std_floor: float = 0.0
+    # Horizontal standard deviation of the steady wind that the covariance cannot see, m/s
+    # (air_data.py): the long-period part of the gust and the mean AHRS heading error, which
+    # the steady wind absorbs over the estimator's memory and which differ from flight to
+    # flight. Added to the steady wind's north and east variances (the published
+    # wind_steady covariance, the estimate CSV's wind_s_n_std and wind_s_e_std) and across the
+    # flight path (body y) to the total wind's and beta's. 0: off.
+    wind_s_std_floor: float = 0.0
     beta_valid_std: float = 0.0349  # rad (2 deg): beta_valid falls above this standard deviation
     # m/s: wind_valid falls when the total wind's horizontal standard deviation (its largest, in
     # any direction) exceeds this: mostly the lateral gust no sensor sees (air_data.py). 0.5 m/s
@@ -146,6 +153,8 @@ class Settings:
             raise SettingsError("'gamma_std_floor' must be in [0, 0.5)")
         if not 0.0 <= self.alpha_aero_std_floor < 0.2:
             raise SettingsError("'alpha_aero_std_floor' must be in [0, 0.2) rad")
+        if not 0.0 <= self.wind_s_std_floor < 10.0:
+            raise SettingsError("'wind_s_std_floor' must be in [0, 10) m/s")
         if any(not v >= 0.0 for v in self.attitude_std):
             raise SettingsError("'attitude_std' must be non-negative")
         for name in ("beta_valid_std", "wind_valid_std", "pitot_fault_threshold", "pitot_fault_tau", "pitot_bias_tau", "pitot_clear_time"):

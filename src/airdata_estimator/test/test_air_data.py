@@ -142,6 +142,34 @@ def test_the_lift_line_floor_widens_alpha_aero_and_the_stall_margin_only():
     assert load_settings("real").alpha_aero_std_floor == 0.0075 and load_settings("paper").alpha_aero_std_floor == 0.0
 
 
+def test_the_steady_wind_floor_widens_the_steady_wind_and_what_crosses_the_flight_path():
+    """wind_s_std_floor: floor^2 on the published steady wind's north and east variances (not
+    down, not the core's own); in the outputs across the flight path only, on top of the
+    lateral gust: beta's variance grows by (floor / Va)^2 at beta = 0 and the total wind's
+    along body y by floor^2; the airspeed and both alphas do not see it (along the path the same
+    error is the pitot scale's)."""
+    from airdata_estimator.samples import rotation_nb
+    e, sample = _estimate(0.0), _sample(0.0)
+    base = output_uncertainty(e, sample, load_settings("default"))
+    wide = output_uncertainty(e, sample, load_settings("default", wind_s_std_floor=0.31))
+    va = float(np.linalg.norm(np.asarray(sample.v_ned) - e.wind))
+    assert wide["beta"] ** 2 - base["beta"] ** 2 == pytest.approx((0.31 / va) ** 2, rel=1e-6)
+    for key in ("airspeed", "alpha_aero", "alpha_wind"):
+        assert wide[key] == base[key], key
+    R = rotation_nb(*sample.euler)
+    np.testing.assert_allclose(R @ (wide["wind_cov"] - base["wind_cov"]) @ R.T, np.diag([0.0, 0.31 ** 2, 0.0]),
+                               atol=1e-12)
+    # as published: the estimate's steady-wind std (CSV wind_s_*_std, AirData.wind_steady_covariance)
+    plain = AirDataEstimator("mhe", load_settings("default")).step(sample).estimate
+    floored = AirDataEstimator("mhe", load_settings("default", wind_s_std_floor=0.31)).step(sample).estimate
+    np.testing.assert_array_equal(floored.p, plain.p)
+    assert floored.p_std[0:2] ** 2 - plain.p_std[0:2] ** 2 == pytest.approx([0.31 ** 2] * 2, rel=1e-9)
+    np.testing.assert_array_equal(floored.p_std[2:], plain.p_std[2:])
+    np.testing.assert_array_equal(floored.cov[:3], plain.cov[:3])
+    assert load_settings("real").wind_s_std_floor == 0.31 and load_settings("paper").wind_s_std_floor == 0.0
+    assert load_settings("default").wind_s_std_floor == 0.0
+
+
 def test_the_unobserved_lateral_gust_bounds_beta_from_below():
     """However confident the arrival covariance, beta's standard deviation is at least the
     Dryden sigma_v (at h, W6 from the steady wind) over the airspeed."""

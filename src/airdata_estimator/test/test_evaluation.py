@@ -43,3 +43,18 @@ def test_no_wind_valid_column_no_wind_valid_score():
     est, truth = _series()
     del est["wind_valid"]
     assert evaluate(est, truth).wind_valid == {}
+
+
+def test_the_steady_wind_is_scored_beside_no_wind_where_the_truth_has_it():
+    est, truth = _series()
+    n = est["t"].size
+    truth.update(true_wind_s_n=np.zeros(n), true_wind_s_e=np.full(n, -6.0), true_wind_s_d=np.zeros(n))
+    est.update(wind_s_n=np.full(n, 0.3), wind_s_e=np.full(n, -5.6), wind_s_d=np.zeros(n),
+               wind_s_n_std=np.full(n, 0.2), wind_s_e_std=np.full(n, 0.1))
+    ev = evaluate(est, truth, skip_s=100.0)
+    assert ev.rmse["wind_s_n_mps"] == pytest.approx(0.3) and ev.baselines["wind_s_n_mps"] == pytest.approx(0.0)
+    assert ev.rmse["wind_s_e_mps"] == pytest.approx(0.4) and ev.baselines["wind_s_e_mps"] == pytest.approx(6.0)
+    assert ev.coverage["wind_s_n_mps"] == 1.0 and ev.coverage["wind_s_e_mps"] == 0.0  # 0.3 < 2 x 0.2; 0.4 > 2 x 0.1
+    assert "wind_s_n_mps" not in format_table(ev).split("baselines:")[0]  # the table stays the total's
+    del truth["true_wind_s_n"], truth["true_wind_s_e"], truth["true_wind_s_d"]
+    assert "wind_s_n_mps" not in evaluate(est, truth).rmse

@@ -26,8 +26,10 @@ float64 beta_variance                # rad^2
 # Wind, m/s, in header.frame_id: total = steady + turbulent. Covariance row-major 3x3, (m/s)^2.
 # wind_covariance (the total's) also holds what the estimator's own covariance cannot: the
 # lateral gust no sensor sees (at least the turbulence model's sigma_v^2 along body y) and
-# the configured floors of the pitot scale and the lift line (along body x and z), so it is
-# larger than the steady and turbulent covariances below, which are the estimator's alone.
+# the configured floors of the pitot scale and the lift line (along body x and z) and the
+# steady wind's (across the flight path). wind_steady_covariance is the estimator's plus the
+# configured steady-wind floor (estimator setting wind_s_std_floor) on east and north;
+# wind_turbulent_covariance is the estimator's alone.
 geometry_msgs/Vector3 wind
 float64[9] wind_covariance
 geometry_msgs/Vector3 wind_steady

@@ -81,3 +81,13 @@ gamma_std_floor: 0.015
 # used for gamma, the smallest floor reaching 90 %, would give 0.1 deg: 0.904, with two
 # flights at 0.66-0.70; the RMS of the offsets is what the standard deviation should hold.)
 alpha_aero_std_floor: 0.0075
+# The steady wind's horizontal error the covariance does not see (settings.py), m/s: on the
+# same training flights the steady wind's error has a per-flight mean of -0.62..+0.67 m/s
+# (north RMS 0.30, east 0.31: the gust's long-period part and the mean AHRS heading error,
+# absorbed over the estimator's memory), while its standard deviation (the arrival
+# covariance's, median 0.05 m/s) said nothing of it: 2-sigma coverage 0.31 north, 0.24 east.
+# The floor is the RMS of those means (pooled), 0.31 m/s: coverage 0.90 / 0.88 (per flight
+# 0.31-1.00 / 0.69-1.00). Also added across the flight path to beta's and the total wind's
+# variance: beta's coverage there 0.89 -> 0.92, the total wind's 0.92 / 0.93 -> 0.94 / 0.95.
+# It does not adapt to the turbulence: in calmer air it is conservative.
+wind_s_std_floor: 0.31
