@@ -17,8 +17,13 @@ with a standard deviation, a validity flag and the stall margin.
      in NED, C_w the covariance of the total wind v_s + v_t; plus (Va gamma_std_floor)^2, the
      pitot scale's error that C_w does not see (``Settings.gamma_std_floor``; real: 1.5 %);
    - sideslip ``beta = asin(v_r,y / Va)`` (eq. 3): the same wind and GNSS terms through
-     d beta / d v_r, plus the yaw error turning the ground velocity (u^b sigma_yaw / Va) and the
-     roll error (w^b sigma_roll / Va). The body-y turbulence is seen by no sensor of the model
+     d beta / d v_r, plus the yaw error turning the air-relative velocity v^n - w^n into body
+     axes (u_r sigma_yaw / Va, i.e. beta moves by about the yaw error itself) and the roll
+     error (w_r sigma_roll / Va). The wind estimate does not turn with a yaw error: it is in
+     NED, and the pitot row pins it along the (wrong) body x axis on every heading, so to
+     first order it stays the true wind. (Before 2026-12-13 this term had the ground
+     velocity's u^b in place of u_r: 30 % too small flying into a wind of a third of the
+     airspeed.) The body-y turbulence is seen by no sensor of the model
      (the pitot sees body x, f_z body z), so its error is its prior: the variance along body y
      is at least the Dryden sigma_v^2 at the altitude (model.turbulence_intensity with the
      settings' W6), however small the arrival covariance has become; plus
@@ -163,7 +168,7 @@ def output_uncertainty(e: Estimate, sample: Sample, s: Settings) -> dict[str, fl
     sb = max(-0.99, min(0.99, vr_b[1] / Va))
     g_b = (np.array([0.0, 1.0, 0.0]) - sb * g_va) / (Va * math.sqrt(1.0 - sb * sb))
     roll_sd, yaw_sd = s.attitude_std
-    var_beta = float(g_b @ C_beta @ g_b) + (ub * yaw_sd / Va) ** 2 + (vr_b[2] * roll_sd / Va) ** 2
+    var_beta = float(g_b @ C_beta @ g_b) + (vr_b[0] * yaw_sd / Va) ** 2 + (vr_b[2] * roll_sd / Va) ** 2
     # alpha = atan2(w, u): d alpha = (u dw - w du) / (u^2 + w^2)
     uw2 = max(vr_b[0] ** 2 + vr_b[2] ** 2, 1.0)
     g_a = np.array([-vr_b[2], 0.0, vr_b[0]]) / uw2

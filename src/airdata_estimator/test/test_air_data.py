@@ -114,9 +114,34 @@ def test_attitude_errors_widen_beta_and_alpha():
     sample = _sample(0.0)
     tight = output_uncertainty(e, sample, load_settings("default", attitude_std=(0.0, 0.0)))
     loose = output_uncertainty(e, sample, load_settings("default", attitude_std=(math.radians(0.5), math.radians(2))))
-    # yaw error turns the ground velocity: beta's variance grows by (u^b sigma_yaw / Va)^2
+    # a yaw error turns the air-relative velocity: beta's variance grows by (u_r sigma_yaw / Va)^2
     assert loose["beta"] ** 2 - tight["beta"] ** 2 == pytest.approx(math.radians(2) ** 2 * math.cos(ALPHA) ** 2, rel=0.01)
     assert loose["alpha_wind"] > tight["alpha_wind"] and loose["airspeed"] == tight["airspeed"]
+
+
+def test_a_yaw_error_moves_beta_by_the_air_relative_velocity_not_the_ground_velocity():
+    """Flying north into a 6 m/s headwind at 18 m/s airspeed (ground speed 12): the AHRS yaw
+    error turns v^n - w^n (the wind estimate is in NED and does not turn with it), so beta's
+    spread from a yaw error of sigma is sigma u_r / Va (about sigma), not sigma u^b / Va (2/3
+    of it). Checked against beta computed at yaw errors drawn from N(0, sigma^2)."""
+    from airdata_estimator.samples import rotation_nb
+    sigma = math.radians(2.0)
+    wind = (-6.0, 0.0, 0.0)  # NED velocity of the air: blowing south, from the north
+    e = _estimate(0.0, wind=wind, cov=np.diag([1e-10] * 9))
+    sample = Sample(0.0, -9.0, 0.0, (12.0, 0.0, 0.0), (0.0, ALPHA, 0.0), 16.0, 100.0)  # level, 12 m/s north
+    tight = output_uncertainty(e, sample, load_settings("default", attitude_std=(0.0, 0.0)))
+    loose = output_uncertainty(e, sample, load_settings("default", attitude_std=(0.0, sigma)))
+    rng = np.random.default_rng(7)
+    vr_n = np.asarray(sample.v_ned) - np.asarray(wind)
+    betas = []
+    for d in sigma * rng.standard_normal(20000):
+        vr = rotation_nb(0.0, ALPHA, d) @ vr_n
+        betas.append(math.asin(vr[1] / np.linalg.norm(vr)))
+    spread = math.sqrt(loose["beta"] ** 2 - tight["beta"] ** 2)
+    assert spread == pytest.approx(np.std(betas), rel=0.02)
+    ub = (rotation_nb(0.0, ALPHA, 0.0) @ np.asarray(sample.v_ned))[0]
+    assert ub / np.linalg.norm(vr_n) < 0.7  # the old u^b term would have been 30 % short
+    assert spread > 1.3 * sigma * ub / np.linalg.norm(vr_n)
 
 
 def test_the_pitot_scale_floor_widens_airspeed_and_alpha_aero_only():

@@ -88,6 +88,7 @@ alpha_aero_std_floor: 0.0075
 # covariance's, median 0.05 m/s) said nothing of it: 2-sigma coverage 0.31 north, 0.24 east.
 # The floor is the RMS of those means (pooled), 0.31 m/s: coverage 0.90 / 0.88 (per flight
 # 0.31-1.00 / 0.69-1.00). Also added across the flight path to beta's and the total wind's
-# variance: beta's coverage there 0.89 -> 0.92, the total wind's 0.92 / 0.93 -> 0.94 / 0.95.
+# variance: beta's coverage there 0.89 -> 0.92 (0.95 with the yaw term fixed the same day,
+# air_data.py), the total wind's 0.92 / 0.93 -> 0.94 / 0.95.
 # It does not adapt to the turbulence: in calmer air it is conservative.
 wind_s_std_floor: 0.31
