@@ -211,6 +211,9 @@ def format_table(ev: Evaluation, label: str = "estimate") -> str:
     baseline_text = ("baselines: sideslip = 0; airspeed = pitot reading; alpha = pitch - GNSS flight-path "
                      "angle; wind = 0")
     lines.append(baseline_text)
+    if "wind_s_n_mps" in ev.rmse:
+        lines.append("steady wind against the simulator's: " + ", ".join(
+            f"{a} {ev.rmse[f'wind_s_{a}_mps']:.3f} m/s (no wind {ev.baselines[f'wind_s_{a}_mps']:.3f})" for a in "ned"))
     if ev.coverage:
         lines.append("coverage of the 2-sigma band (share of ticks within 2 std; ~0.95 if the std is right): "
                      + ", ".join(f"{k} {v:.2f}" for k, v in ev.coverage.items()))

@@ -55,6 +55,8 @@ def test_the_steady_wind_is_scored_beside_no_wind_where_the_truth_has_it():
     assert ev.rmse["wind_s_n_mps"] == pytest.approx(0.3) and ev.baselines["wind_s_n_mps"] == pytest.approx(0.0)
     assert ev.rmse["wind_s_e_mps"] == pytest.approx(0.4) and ev.baselines["wind_s_e_mps"] == pytest.approx(6.0)
     assert ev.coverage["wind_s_n_mps"] == 1.0 and ev.coverage["wind_s_e_mps"] == 0.0  # 0.3 < 2 x 0.2; 0.4 > 2 x 0.1
-    assert "wind_s_n_mps" not in format_table(ev).split("baselines:")[0]  # the table stays the total's
+    text = format_table(ev)
+    assert "wind_s_n_mps" not in text.split("baselines:")[0]  # the table stays the total's
+    assert "steady wind against the simulator's: n 0.300 m/s (no wind 0.000), e 0.400 m/s (no wind 6.000)" in text
     del truth["true_wind_s_n"], truth["true_wind_s_e"], truth["true_wind_s_d"]
     assert "wind_s_n_mps" not in evaluate(est, truth).rmse
