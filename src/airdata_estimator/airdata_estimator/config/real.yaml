@@ -90,5 +90,8 @@ alpha_aero_std_floor: 0.0075
 # 0.31-1.00 / 0.69-1.00). Also added across the flight path to beta's and the total wind's
 # variance: beta's coverage there 0.89 -> 0.92 (0.95 with the yaw term fixed the same day,
 # air_data.py), the total wind's 0.92 / 0.93 -> 0.94 / 0.95.
-# It does not adapt to the turbulence: in calmer air it is conservative.
+# It does not adapt to conditions, and calm air is not easier for the steady wind: at W6 = 1
+# (seeds 40-43, 2026-12-13) its north error was 0.45-0.65 m/s RMS, a bias set in the first
+# turns and kept through the straight legs (0.40-0.54 without the AHRS yaw error; -0.24
+# even with the paper's sensors), and the floor covered it on 2 of 4 flights (0.47-1.00).
 wind_s_std_floor: 0.31
