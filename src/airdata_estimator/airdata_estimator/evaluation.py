@@ -220,8 +220,9 @@ def format_table(ev: Evaluation, label: str = "estimate") -> str:
     if ev.beta_valid:
         b = ev.beta_valid
         verdict = "beats" if b["rmse_valid_deg"] < b["baseline_valid_deg"] else "LOSES to"
-        lines.append(f"beta_valid on {100 * b['share_valid']:.0f} % of the ticks; there beta RMSE "
-                     f"{b['rmse_valid_deg']:.3f} deg against the baseline's {b['baseline_valid_deg']:.3f} ({verdict} doing nothing)")
+        score = (f"there beta RMSE {b['rmse_valid_deg']:.3f} deg against the baseline's {b['baseline_valid_deg']:.3f} "
+                 f"({verdict} doing nothing)" if b["share_valid"] > 0.0 else "no tick to score")
+        lines.append(f"beta_valid on {100 * b['share_valid']:.0f} % of the ticks; {score}")
     if ev.wind_valid:
         w = ev.wind_valid
         parts = [f"{a} {w[f'rmse_valid_{a}_mps']:.3f} m/s against {w[f'baseline_valid_{a}_mps']:.3f} ("

@@ -17,7 +17,10 @@ smoothed over ``pitot_fault_tau`` seconds minus its own long-term mean (first or
 per cent off on average is not a fault, a change is. The pitot is declared faulty when the
 statistic's magnitude stays above ``pitot_fault_threshold`` for ``pitot_fault_time``
 seconds, and healthy again when it stays below half the threshold for ``pitot_clear_time``
-seconds. A missing reading (NaN) is a fault at once ("no data").
+seconds. A sample that cannot be checked (below) keeps the smoothed e and breaks both runs:
+the smoothing does not restart from one raw reading (before 2026-12-13 it did, so a single
+reading 30 % off right after an unchecked sample was declared a fault: seen in 10 m/s wind).
+A missing reading (NaN) is a fault at once ("no data").
 
 The threshold is set by what e does in healthy flight: an alpha error of 0.5 deg moves
 K C_L by about 15 % at cruise and Va_lift by 8 %; on realistic-sensor flights (seeds 1-4)
@@ -88,7 +91,8 @@ class PitotMonitor:
         if not math.isfinite(e):
             if self.status == "no data":  # data is back and cannot be checked: use it
                 self.fault, self.status = False, "ok"
-            self.statistic = self._smooth = math.nan
+            self.statistic = math.nan
+            self._over = self._under = 0.0  # an unchecked sample breaks a run; the smoothing holds
             return self.fault
         a = dt / max(s.pitot_fault_tau, dt)
         self._smooth = e if not math.isfinite(self._smooth) else self._smooth + a * (e - self._smooth)

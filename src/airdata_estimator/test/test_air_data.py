@@ -64,6 +64,19 @@ def test_a_steady_bias_is_learnt_a_change_is_a_fault():
     assert drop[-1] and m.detections == 1
 
 
+def test_an_unchecked_sample_does_not_restart_the_smoothing_from_one_raw_reading():
+    """A sample the monitor cannot check (here: an invalid estimate) keeps the smoothed e and
+    breaks a run above the threshold: one 30 %-off reading right after it moves the smoothed
+    statistic by a = dt / tau of it (0.015), not to -0.3 (which, decaying by 0.95 a tick,
+    stayed above 0.15 for 1.3 s and was declared a fault from one reading)."""
+    m = PitotMonitor(load_settings("default", pitot_monitor_start=0.0))
+    assert not _run(m, [1.0] * 600).any()
+    assert not m.update(_sample(60.0), _estimate(60.0, valid=False))
+    assert not m.update(_sample(60.1, pitot_factor=0.7), _estimate(60.1))
+    assert m.statistic == pytest.approx(-0.3 * 0.1 / 2.0, abs=2e-3)
+    assert not _run(m, [1.0] * 50, t0=60.2).any() and m.detections == 0
+
+
 def test_missing_reading_is_a_fault_at_once_and_the_monitor_waits_to_arm():
     s = load_settings("default")  # arms 120 s after the first valid estimate
     m = PitotMonitor(s)

@@ -60,3 +60,10 @@ def test_the_steady_wind_is_scored_beside_no_wind_where_the_truth_has_it():
     assert "steady wind against the simulator's: n 0.300 m/s (no wind 0.000), e 0.400 m/s (no wind 6.000)" in text
     del truth["true_wind_s_n"], truth["true_wind_s_e"], truth["true_wind_s_d"]
     assert "wind_s_n_mps" not in evaluate(est, truth).rmse
+
+
+def test_beta_valid_on_no_tick_says_so_instead_of_a_verdict_on_nan():
+    est, truth = _series()
+    est["beta_valid"] = np.zeros(est["t"].size)
+    text = format_table(evaluate(est, truth, skip_s=100.0))
+    assert "beta_valid on 0 % of the ticks; no tick to score" in text and "nan" not in text
