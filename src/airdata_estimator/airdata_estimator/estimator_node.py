@@ -506,6 +506,7 @@ class EstimatorNode(Node):
         s.level = DiagnosticStatus.ERROR if m.fault else DiagnosticStatus.OK
         s.message = m.status
         s.values = [KeyValue(key="consistency", value=f"{m.statistic:.3f}"),
+                    KeyValue(key="threshold", value=f"{m.threshold:.3f}"),  # grows with the check's own spread
                     KeyValue(key="detections", value=str(m.detections))]
         arr.status.append(s)
         self.pub_diag.publish(arr)

@@ -17,10 +17,16 @@ smoothed over ``pitot_fault_tau`` seconds minus its own long-term mean (first or
 per cent off on average is not a fault, a change is. The pitot is declared faulty when the
 statistic's magnitude stays above ``pitot_fault_threshold`` for ``pitot_fault_time``
 seconds, and healthy again when it stays below half the threshold for ``pitot_clear_time``
-seconds. A sample that cannot be checked (below) keeps the smoothed e and breaks both runs:
-the smoothing does not restart from one raw reading (before 2026-12-13 it did, so a single
-reading 30 % off right after an unchecked sample was declared a fault: seen in 10 m/s wind).
-A missing reading (NaN) is a fault at once ("no data").
+seconds. The threshold is the larger of ``pitot_fault_threshold`` and ``pitot_fault_sigmas``
+times the statistic's RMS in healthy flight (first order over ``pitot_bias_tau``, fed by the
+values below the threshold) as it was SPREAD_DELAY = 30 s (of checked samples) before: where
+the check is noisier than on the flights that set 0.15 (10-12 m/s wind: RMS 0.053-0.058
+against 0.026-0.036) it is not a false alarm, and a fault that grows over less than 30 s
+cannot raise its own threshold (without the delay the drifts of the realistic seeds 3-5 were
+never found). A sample that cannot be checked (below) keeps the smoothed e and breaks both
+runs: the smoothing does not restart from one raw reading (before 2026-12-13 it did, so a
+single reading 30 % off right after an unchecked sample was declared a fault: seen in 10 m/s
+wind). A missing reading (NaN) is a fault at once ("no data").
 
 The threshold is set by what e does in healthy flight: an alpha error of 0.5 deg moves
 K C_L by about 15 % at cruise and Va_lift by 8 %; on realistic-sensor flights (seeds 1-4)
@@ -44,6 +50,7 @@ from .samples import Estimate, Sample
 from .settings import Settings
 
 MIN_LOAD = 2.0  # m/s^2: below this |f_z| the lift says little about the airspeed
+SPREAD_DELAY = 30.0  # s: the threshold follows the statistic's spread of this long ago
 
 
 class PitotMonitor:
@@ -57,8 +64,18 @@ class PitotMonitor:
         self._fz: collections.deque = collections.deque(maxlen=max(1, int(round(settings.rate))))
         self._over = 0.0  # s with |e| above the threshold
         self._under = 0.0  # s with |e| below half of it
+        self._spread2 = 0.0  # mean square of the statistic while healthy (over pitot_bias_tau)
+        # ... as it was SPREAD_DELAY s ago: what sets the threshold (a fault's own growth must not)
+        delay = max(1, int(round(SPREAD_DELAY * settings.rate)))
+        self._spread2_past: collections.deque = collections.deque([0.0], maxlen=delay)
         self.detections = 0
         self._t_valid: float | None = None  # time of the first valid estimate
+
+    @property
+    def threshold(self) -> float:
+        """pitot_fault_threshold, or pitot_fault_sigmas times the statistic's RMS in healthy
+        flight where that is larger."""
+        return max(self.s.pitot_fault_threshold, self.s.pitot_fault_sigmas * math.sqrt(self._spread2_past[0]))
 
     def consistency(self, sample: Sample, last: Estimate | None) -> float:
         """e = Va_pitot / Va_lift - 1 at this sample, or NaN where it cannot be checked."""
@@ -102,8 +119,12 @@ class PitotMonitor:
             self._mean += dt / max(s.pitot_bias_tau, dt) * (e - self._mean)
         self.statistic = self._smooth - self._mean
         level = abs(self.statistic)
-        self._over = self._over + dt if level > s.pitot_fault_threshold else 0.0
-        self._under = self._under + dt if level < 0.5 * s.pitot_fault_threshold else 0.0
+        threshold = self.threshold
+        if not self.fault and level < threshold:  # its own spread in healthy flight
+            self._spread2 += dt / max(s.pitot_bias_tau, dt) * (self.statistic ** 2 - self._spread2)
+        self._spread2_past.append(self._spread2)
+        self._over = self._over + dt if level > threshold else 0.0
+        self._under = self._under + dt if level < 0.5 * threshold else 0.0
         if not self.fault and self._over >= s.pitot_fault_time - 1e-9:
             self.fault, self.status = True, f"inconsistent with the lift ({100 * self.statistic:+.0f} %)"
             self.detections += 1

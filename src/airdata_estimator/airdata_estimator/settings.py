@@ -122,6 +122,11 @@ class Settings:
     pitot_fault_tau: float = 2.0
     pitot_bias_tau: float = 60.0
     pitot_fault_time: float = 1.0
+    # The threshold is at least this many times the statistic's own RMS in healthy flight
+    # (first order over bias_tau, fed only by values below the threshold, taken 30 s late),
+    # so that where the lift check is noisier than on the flights that set 0.15 (10-12 m/s
+    # wind: RMS 0.053-0.058 against 0.026-0.036) it is not a false alarm. 0: a fixed threshold.
+    pitot_fault_sigmas: float = 4.0
     pitot_clear_time: float = 10.0
     # IMU-to-airframe pitch offset, rad (samples.with_imu_pitch_offset): how far the IMU's x
     # axis points above the airframe's reference axis (a configured mounting angle; not
@@ -170,8 +175,8 @@ class Settings:
             raise SettingsError("'imu_pitch_offset' must be within +-0.35 rad (20 deg)")
         if not 0.0 <= self.gnss_velocity_latency <= 1.0:
             raise SettingsError("'gnss_velocity_latency' must be in [0, 1] s")
-        if not (self.pitot_fault_time >= 0.0 and self.pitot_monitor_start >= 0.0):
-            raise SettingsError("'pitot_fault_time' and 'pitot_monitor_start' must be non-negative")
+        if not (self.pitot_fault_time >= 0.0 and self.pitot_monitor_start >= 0.0 and self.pitot_fault_sigmas >= 0.0):
+            raise SettingsError("'pitot_fault_time', 'pitot_monitor_start' and 'pitot_fault_sigmas' must be non-negative")
         if self.rti_iterations < 1:
             raise SettingsError("'rti_iterations' must be at least 1")
         if not self.sqp_tol > 0.0:

@@ -77,6 +77,40 @@ def test_an_unchecked_sample_does_not_restart_the_smoothing_from_one_raw_reading
     assert not _run(m, [1.0] * 50, t0=60.2).any() and m.detections == 0
 
 
+def test_the_threshold_follows_the_statistics_own_spread_in_healthy_flight():
+    """pitot_fault_sigmas (default 4): where the lift check wanders more than on the flights
+    that set 0.15 (here a pitot/lift ratio swinging +-10 % over 20 s), the threshold is 4 times
+    the statistic's RMS; a 20 % drop is then no fault, a 45 % one still is. On a steady
+    flight the threshold stays 0.15, and with pitot_fault_sigmas 0 the 20 % drop is a fault."""
+    quiet = PitotMonitor(load_settings("default", pitot_monitor_start=0.0))
+    assert not _run(quiet, [1.0] * 1200).any() and quiet.threshold == 0.15
+    swing = [1.0 + 0.1 * math.sin(2 * math.pi * 0.1 * i / 20.0) for i in range(1200)]
+    results = {}
+    for sigmas in (4.0, 0.0):
+        m = PitotMonitor(load_settings("default", pitot_monitor_start=0.0, pitot_fault_sigmas=sigmas))
+        assert not _run(m, swing).any()
+        results[sigmas] = (m.threshold, _run(m, [0.8] * 50, t0=120.0)[-1])
+    assert results[4.0][0] > 0.2 and not results[4.0][1]
+    assert results[0.0] == (0.15, True)
+    m = PitotMonitor(load_settings("default", pitot_monitor_start=0.0))
+    _run(m, swing)
+    assert _run(m, [0.55] * 50, t0=120.0)[-1]
+    # a pitot drifting 2 %/s after a flight with a +-4 % swing (threshold still 0.15) is found
+    # on the same tick as with a fixed threshold: the threshold follows the spread of 30 s
+    # before, not the drift's own growth (taken at once, it rose ahead of it: never found)
+    small = [1.0 + 0.04 * math.sin(2 * math.pi * 0.1 * i / 20.0) for i in range(1200)]
+    ramp = [1.0 - 0.002 * k for k in range(400)]
+    found = []
+    for sigmas in (4.0, 0.0):
+        m = PitotMonitor(load_settings("default", pitot_monitor_start=0.0, pitot_fault_sigmas=sigmas))
+        _run(m, small)
+        assert m.threshold == 0.15
+        flags = _run(m, ramp, t0=120.0)
+        assert flags.any()
+        found.append(int(np.argmax(flags)))
+    assert found[0] == found[1]
+
+
 def test_missing_reading_is_a_fault_at_once_and_the_monitor_waits_to_arm():
     s = load_settings("default")  # arms 120 s after the first valid estimate
     m = PitotMonitor(s)
