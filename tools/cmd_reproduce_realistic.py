@@ -1,7 +1,8 @@
 """``airdata reproduce-realistic``: the realistic-sensors results (README "Realistic sensors").
 
 Three sets of flights of the ``paper`` scenario with ``--sensors realistic`` (wind 6 m/s
-from 90 deg, W6 6 m/s), each estimated with ``--config real`` exactly as the command line
+from 90 deg, W6 6 m/s, as the issue's; ``--wind-speed``, ``--wind-from``, ``--w6`` fly
+others), each estimated with ``--config real`` exactly as the command line
 does it (the flight is written as a canonical log, read back with the config's GNSS
 latency, stepped through the pitot monitor and the MHE, evaluated against its truth):
 
@@ -45,12 +46,22 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--free", type=int, default=10, help="600 s fault-free flights for false alarms (default 10)")
     parser.add_argument("--fault-at", type=float, default=300.0, help="fault start, s (default 300)")
     parser.add_argument("--skip", type=float, default=100.0)
+    parser.add_argument("--wind-speed", type=float, default=6.0, help="steady wind, m/s (default 6)")
+    parser.add_argument("--wind-from", type=float, default=90.0, help="where it comes from, deg (default 90)")
+    parser.add_argument("--w6", type=float, default=6.0, help="turbulence W6, m/s (default 6)")
     parser.add_argument("--jobs", type=int, default=2, help="parallel workers (default 2)")
     parser.add_argument("--json", help="write all numbers as JSON")
 
 
-def simulate_flight(path, seed: int, duration: float, fault: str | None = None) -> None:
-    """Fly the ``paper`` scenario with realistic sensors (wind 6 m/s from 90 deg, W6 6) into ``path``."""
+class ReproduceError(Exception):
+    user_error = True
+
+
+WIND = (6.0, 90.0, 6.0)  # the issue's flights: steady wind m/s, from deg, W6 m/s
+
+
+def simulate_flight(path, seed: int, duration: float, fault: str | None = None, wind=WIND) -> None:
+    """Fly the ``paper`` scenario with realistic sensors (``wind``: speed m/s, from deg, W6 m/s) into ``path``."""
     from uav_sim.airframe import load_airframe
     from uav_sim.flightlog import write_flight_log
     from uav_sim.scenarios import get_scenario
@@ -58,7 +69,7 @@ def simulate_flight(path, seed: int, duration: float, fault: str | None = None) 
     from uav_sim.simulator import SimConfig, Simulator, WindConfig
 
     faults = () if fault is None else (parse_fault(fault),)
-    cfg = SimConfig(wind=WindConfig(6.0, 90.0, 6.0), sensors=sensor_config("realistic"), seed=seed, faults=faults)
+    cfg = SimConfig(wind=WindConfig(*wind), sensors=sensor_config("realistic"), seed=seed, faults=faults)
     write_flight_log(path, Simulator(load_airframe("x8"), get_scenario("paper"), cfg).run(duration))
 
 
@@ -97,12 +108,12 @@ def _earns_its_place(r: dict, key: str) -> bool:
 
 
 def _run(job):
-    kind, seed, duration, fault, config, skip = job
+    kind, seed, duration, fault, config, skip, wind = job
     from airdata_estimator.settings import load_settings
 
     with tempfile.TemporaryDirectory() as tmp:
         flight = pathlib.Path(tmp) / "flight.csv"
-        simulate_flight(flight, seed, duration, fault)
+        simulate_flight(flight, seed, duration, fault, wind)
         scores = estimate_and_score(flight, load_settings(config), skip)
     return {"kind": kind, "seed": seed, "fault": fault, **scores}
 
@@ -122,9 +133,12 @@ def _verdict(ok: bool) -> str:
 
 def main(args: argparse.Namespace) -> int:
     seeds = list(range(args.first_seed, args.first_seed + args.seeds))
-    jobs = [("accuracy", s, 700.0, None, args.config, args.skip) for s in seeds]
-    jobs += [("fault", s, 700.0, f"{f}@{args.fault_at:g}", args.config, args.skip) for f in FAULTS for s in seeds[:3]]
-    jobs += [("free", 10 + i, 600.0, None, args.config, args.skip) for i in range(args.free)]
+    wind = (args.wind_speed, args.wind_from, args.w6)
+    if not (wind[0] >= 0.0 and wind[2] >= 0.0):
+        raise ReproduceError(f"--wind-speed and --w6 must be non-negative, not {wind[0]:g} and {wind[2]:g}")
+    jobs = [("accuracy", s, 700.0, None, args.config, args.skip, wind) for s in seeds]
+    jobs += [("fault", s, 700.0, f"{f}@{args.fault_at:g}", args.config, args.skip, wind) for f in FAULTS for s in seeds[:3]]
+    jobs += [("free", 10 + i, 600.0, None, args.config, args.skip, wind) for i in range(args.free)]
     t0 = time.monotonic()
     results = []
     with multiprocessing.get_context("spawn").Pool(max(1, args.jobs)) as pool:
@@ -133,7 +147,8 @@ def main(args: argparse.Namespace) -> int:
             sys.stderr.write(f"reproduce-realistic: {i}/{len(jobs)} {res['kind']} seed {res['seed']}"
                              f"{' ' + res['fault'] if res['fault'] else ''} ({time.monotonic() - t0:.0f} s)\n")
     acc = sorted((r for r in results if r["kind"] == "accuracy"), key=lambda r: r["seed"])
-    print(f"Realistic sensors, config {args.config}, seeds {seeds[0]}-{seeds[-1]}, RMSE after {args.skip:g} s "
+    print(f"Realistic sensors, wind {wind[0]:g} m/s from {wind[1]:g} deg, W6 {wind[2]:g} m/s, config {args.config}, "
+          f"seeds {seeds[0]}-{seeds[-1]}, RMSE after {args.skip:g} s "
           "(mean ± standard deviation over seeds)\n")
     print("| quantity | MHE | trivial baseline | 2-sigma coverage | verdict |")
     print("|---|---|---|---|---|")
@@ -145,9 +160,11 @@ def main(args: argparse.Namespace) -> int:
     hor = lambda d: (d["wind_s_n_mps"] ** 2 + d["wind_s_e_mps"] ** 2) ** 0.5  # noqa: E731  RMS of the vector error
     steady, no_wind = [hor(r["rmse"]) for r in acc], [hor(r["baselines"]) for r in acc]
     steady_beats = sum(o < b for o, b in zip(steady, no_wind))
+    lacks = [a for a in ("north", "east") if all(r["baselines"][f"wind_s_{a[0]}_mps"] < 1e-6 for r in acc)]
     print(f"\nsteady wind as a horizontal vector: {_mean_sd(steady)} m/s RMS against no wind's {_mean_sd(no_wind)} "
-          f"(beats doing nothing on {steady_beats}/{len(acc)}; the simulated steady wind has no north component, "
-          "so per axis no wind is exact there)")
+          f"(beats doing nothing on {steady_beats}/{len(acc)}"
+          + (f"; the simulated steady wind has no {' or '.join(lacks)} component, so per axis no wind is exact there)"
+             if lacks else ")"))
     bv = [r["beta_valid"] for r in acc if r["beta_valid"]]
     if bv:
         print(f"\nbeta_valid on {_mean_sd([100 * b['share_valid'] for b in bv])} % of the ticks")
