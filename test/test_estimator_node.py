@@ -78,10 +78,10 @@ def test_estimator_node_on_the_simulator(launch, ros):
     # (measured: 0.23 deg, 0.05 m/s at most with 111 skipped ticks on a machine with two more
     # CPU-bound processes; none skipped on a quiet one)
     assert max(d_alpha) < 0.5 and max(d_va) < 0.1, (missed, max(d_alpha), max(d_va))
-    # after 100 s of simulation time the estimates (the core's on these ticks) are within 0.5 m/s
-    # of the true airspeed and 1 deg of the true alpha on every tick
+    # after 100 s of simulation time the node's estimates are within 0.5 m/s of the true airspeed
+    # and 1 deg of the true alpha on every tick (the core's on this flight: at most 0.898 deg)
     by_stamp = {round(_t(m), 3): m for m in truth}
-    pairs = [(e, by_stamp[round(e.t, 3)]) for e in core if round(e.t, 3) in by_stamp and e.t >= 100.0]
+    pairs = [(m, by_stamp[round(_t(m), 3)]) for m in air if round(_t(m), 3) in by_stamp and _t(m) >= 100.0]
     assert len(pairs) > 200
     err_va = np.array([a.airspeed - b.airspeed for a, b in pairs])
     err_alpha = np.degrees([a.alpha_aero - b.alpha_aero for a, b in pairs])
