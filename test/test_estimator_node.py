@@ -62,22 +62,18 @@ def test_estimator_node_on_the_simulator(launch, ros):
     cov = np.reshape(last.wind_covariance, (3, 3))
     assert not last.wind_valid and np.sqrt(np.linalg.eigvalsh(cov[:2, :2])[-1]) > 0.5
     # the node is the core on the same readings: sim_node flies `simulate`'s flight for the seed
-    # (from t = 0), the node starts at the first input, so `estimate`'s core gives the same
-    # numbers on every tick up to the first one the node skipped; after a skip (a busy machine)
-    # its window lacks that sample, and the estimates stay near the core's
-    offline = _offline_estimates(seed=1, until=_t(air[-1]))
-    core = [offline[round(_t(m), 3)].estimate for m in air]
-    gap = np.flatnonzero(steps > 1)
-    n_same = gap[0] + 1 if gap.size else len(air)
-    assert _t(air[0]) == 0.0 and n_same >= 100, (_t(air[0]), n_same)
-    for m, e in zip(air[:n_same], core):
+    # (from t = 0), the node starts at the first input, and `estimate`'s core stepped with the
+    # samples of the times the node published gives the same numbers on every tick; a time the
+    # node skipped (a busy machine: more than 5 pending, README) is left out of both, so this
+    # holds however many it skipped (it was checked up to the first skip only, and a slower
+    # machine's skip at 2.8 s failed it, 2026-12-17)
+    times = [round(_t(m), 3) for m in air]
+    offline = _offline_estimates(seed=1, times=set(times))
+    assert _t(air[0]) == 0.0 and list(offline) == times, (_t(air[0]), missed)
+    for m in air:
+        e = offline[round(_t(m), 3)].estimate
         assert (m.airspeed, m.alpha_aero, m.alpha_wind, m.beta) == pytest.approx(
-            (e.airspeed, e.alpha_aero, e.alpha_wind, e.beta), abs=1e-7), _t(m)
-    d_alpha = np.degrees([abs(m.alpha_aero - e.alpha_aero) for m, e in zip(air, core)])
-    d_va = [abs(m.airspeed - e.airspeed) for m, e in zip(air, core)]
-    # (measured: 0.23 deg, 0.05 m/s at most with 111 skipped ticks on a machine with two more
-    # CPU-bound processes; none skipped on a quiet one)
-    assert max(d_alpha) < 0.5 and max(d_va) < 0.1, (missed, max(d_alpha), max(d_va))
+            (e.airspeed, e.alpha_aero, e.alpha_wind, e.beta), abs=1e-7), (_t(m), missed)
     # after 100 s of simulation time the node's estimates are within 0.5 m/s of the true airspeed
     # and 1 deg of the true alpha on every tick (the core's on this flight: at most 0.898 deg)
     by_stamp = {round(_t(m), 3): m for m in truth}
@@ -106,9 +102,10 @@ def test_estimator_node_on_the_simulator(launch, ros):
         [(s.name, s.message) for s in diag[-1].status]
 
 
-def _offline_estimates(seed: int, until: float) -> dict:
-    """``estimate``'s core (AirDataEstimator, `default`) on `simulate`'s flight of sim_node's
-    default parameters and ``seed``, by tick time (s, rounded to ms)."""
+def _offline_estimates(seed: int, times: set) -> dict:
+    """``estimate``'s core (AirDataEstimator, `default`) stepped with the samples at ``times``
+    (s, rounded to ms) of `simulate`'s flight of sim_node's default parameters and ``seed``,
+    by tick time; the others are left out, as the node leaves out the times it skipped."""
     from airdata_estimator.air_data import AirDataEstimator
     from airdata_estimator.settings import load_settings
     from sim_bridge import to_estimator_sample
@@ -120,7 +117,7 @@ def _offline_estimates(seed: int, until: float) -> dict:
     sim = Simulator(load_airframe("x8"), get_scenario("paper"),
                     SimConfig(wind=WindConfig(6.0, 90.0, 6.0), sensors=sensor_config("paper", {}), seed=seed, rate=10.0))
     est = AirDataEstimator("mhe", load_settings("default"))
-    return {round(s.t, 3): est.step(to_estimator_sample(s)) for s in sim.run(until)}
+    return {round(s.t, 3): est.step(to_estimator_sample(s)) for s in sim.run(max(times)) if round(s.t, 3) in times}
 
 
 class FlightPublisher:

@@ -12,6 +12,7 @@ from __future__ import annotations
 import argparse
 import math
 import pathlib
+import sys
 import time
 
 from ros_processes import NodeProcesses, log_dir, private_domain, stamp_seconds as _t
@@ -136,4 +137,6 @@ def main(args: argparse.Namespace) -> int:
         (out / "metrics.json").write_text(json.dumps(ev.as_json(), indent=2))
         print(f"demo: {out / 'metrics.json'} and {len(write_plots({args.estimator: ev}, out))} PNG figures in {out}")
     print(f"demo: nodes exited with {nodes.summary()}")
+    if not nodes.clean():
+        print(nodes.failure_logs(), file=sys.stderr)
     return 0 if nodes.clean() else 1

@@ -2,7 +2,8 @@
 
 ``private_domain()`` confines ROS traffic to this machine on a ROS domain of its own;
 ``stamp_seconds`` reads a header stamp; ``NodeProcesses`` starts executables resolved through the ament index, logs each to
-``LOGDIR/<exe>.log`` and stops them with SIGINT (kill after 15 s), keeping the exit codes.
+``LOGDIR/<exe>.log`` and stops them with SIGINT (after 15 s SIGABRT, which with PYTHONFAULTHANDLER writes
+every thread's stack to the log; then SIGKILL), keeping the exit codes.
 """
 from __future__ import annotations
 
@@ -18,7 +19,8 @@ from cmd_run import resolve_executable
 def private_domain() -> str:
     """Set ROS_DOMAIN_ID (101-200, from the pid) and LOCALHOST discovery; returns the domain."""
     domain = str(random.Random(os.getpid()).randint(101, 200))
-    os.environ.update(ROS_DOMAIN_ID=domain, ROS_AUTOMATIC_DISCOVERY_RANGE="LOCALHOST", PYTHONUNBUFFERED="1")
+    os.environ.update(ROS_DOMAIN_ID=domain, ROS_AUTOMATIC_DISCOVERY_RANGE="LOCALHOST", PYTHONUNBUFFERED="1",
+                      PYTHONFAULTHANDLER="1")
     return domain
 
 
@@ -64,7 +66,8 @@ class NodeProcesses:
         return any(p.poll() is not None for _, p, _ in self.procs)
 
     def stop(self) -> None:
-        """SIGINT to each, then wait (kill after 15 s); the exit codes go to ``codes``."""
+        """SIGINT to each, then wait (after 15 s SIGABRT: the stacks go to the log; then kill); the
+        exit codes go to ``codes``."""
         for _, p, _ in self.procs:
             if p.poll() is None:
                 p.send_signal(signal.SIGINT)
@@ -72,12 +75,28 @@ class NodeProcesses:
             try:
                 self.codes.append((name, p.wait(15)))
             except subprocess.TimeoutExpired:
-                p.kill()
-                self.codes.append((name, "killed"))
+                p.send_signal(signal.SIGABRT)
+                try:
+                    p.wait(5)
+                except subprocess.TimeoutExpired:
+                    p.kill()
+                    p.wait(5)
+                self.codes.append((name, f"killed (hung after SIGINT; stacks in {out.name})"))
             out.close()
 
     def clean(self) -> bool:
         return all(c == 0 for _, c in self.codes)
+
+    def failure_logs(self, lines: int = 60) -> str:
+        """The last ``lines`` of the log of each node that did not exit with 0 (a hung one's
+        stacks are there)."""
+        parts = []
+        for name, code in self.codes:
+            if code != 0:
+                text = (self.logdir / f"{name}.log").read_text(errors="replace").splitlines()[-lines:]
+                parts.append(f"--- {name} ({code}): last {len(text)} lines of {self.logdir / name}.log\n"
+                             + "\n".join(text))
+        return "\n".join(parts)
 
     def summary(self) -> str:
         return ", ".join(f"{n} {c}" for n, c in self.codes)
