@@ -30,6 +30,7 @@ import time
 from typing import Callable
 
 from cmd_run import resolve_executable  # tools/: the resolution `./airdata run` uses, as ros2 run
+from ros_processes import abort_hung  # tools/: SIGABRT (the stacks), then SIGKILL
 
 ROOT = pathlib.Path(__file__).resolve().parent.parent
 _domain_counter = itertools.count()
@@ -123,14 +124,7 @@ class ManagedProcess:
                 self.popen.wait(timeout)
             except subprocess.TimeoutExpired:
                 self.killed = True
-                # SIGABRT first: with PYTHONFAULTHANDLER (ros_environment) a hung Python process
-                # writes every thread's stack to its stderr, which the failure then shows
-                self.popen.send_signal(signal.SIGABRT)
-                try:
-                    self.popen.wait(5)
-                except subprocess.TimeoutExpired:
-                    self.popen.kill()
-                    self.popen.wait(5)
+                abort_hung(self.popen)  # its stacks (PYTHONFAULTHANDLER, ros_environment) are in the failure
         self._out.close()
         self._err.close()
         return self.popen.returncode

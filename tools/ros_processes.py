@@ -17,7 +17,8 @@ from cmd_run import resolve_executable
 
 
 def private_domain() -> str:
-    """Set ROS_DOMAIN_ID (101-200, from the pid) and LOCALHOST discovery; returns the domain."""
+    """Set ROS_DOMAIN_ID (101-200, from the pid), LOCALHOST discovery and, for the children,
+    PYTHONFAULTHANDLER (see ``abort_hung``); returns the domain."""
     domain = str(random.Random(os.getpid()).randint(101, 200))
     os.environ.update(ROS_DOMAIN_ID=domain, ROS_AUTOMATIC_DISCOVERY_RANGE="LOCALHOST", PYTHONUNBUFFERED="1",
                       PYTHONFAULTHANDLER="1")
@@ -33,6 +34,18 @@ def log_dir(name: str) -> pathlib.Path:
     path = pathlib.Path(os.environ.get("AIRDATA_ROOT", ".")) / "log" / name
     path.mkdir(parents=True, exist_ok=True)
     return path
+
+
+def abort_hung(popen: subprocess.Popen) -> None:
+    """A process still running after SIGINT: SIGABRT (with PYTHONFAULTHANDLER a hung Python
+    process writes every thread's stack to its stderr), then SIGKILL if that does not end it
+    within 5 s. Also the test harness's (test/launch_harness.py)."""
+    popen.send_signal(signal.SIGABRT)
+    try:
+        popen.wait(5)
+    except subprocess.TimeoutExpired:
+        popen.kill()
+        popen.wait(5)
 
 
 class NodeProcesses:
@@ -75,12 +88,7 @@ class NodeProcesses:
             try:
                 self.codes.append((name, p.wait(15)))
             except subprocess.TimeoutExpired:
-                p.send_signal(signal.SIGABRT)
-                try:
-                    p.wait(5)
-                except subprocess.TimeoutExpired:
-                    p.kill()
-                    p.wait(5)
+                abort_hung(p)
                 self.codes.append((name, f"killed (hung after SIGINT; stacks in {out.name})"))
             out.close()
 
