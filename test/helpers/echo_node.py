@@ -1,5 +1,8 @@
 """Test helper: subscribes airdata_msgs/AirData on `ping`, republishes it on `pong` with
 airspeed + 1 m/s, so a round trip proves the message crossed a process boundary both ways."""
+import signal
+import threading
+
 import rclpy
 from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
 from rclpy.node import Node
@@ -20,13 +23,19 @@ class EchoNode(Node):
 
 
 def main() -> None:
+    # SIGINT sets a flag and raises nothing. rclpy's own handler, which chains to this one, shuts
+    # the context down. Python's default would raise KeyboardInterrupt at whatever bytecode runs,
+    # e.g. inside a Future.__del__, where Python prints "Exception ignored ... KeyboardInterrupt"
+    # on stderr and swallows it (seen once in CI, 2026-12-17).
+    stop = threading.Event()
+    signal.signal(signal.SIGINT, lambda _signum, _frame: stop.set())
     rclpy.init()
     node = EchoNode()
     try:
         executor = SingleThreadedExecutor()
         executor.add_node(node)
-        while rclpy.ok():  # bounded waits: SIGINT shuts the context down even when rclpy misses
-            executor.spin_once(timeout_sec=0.5)  # waking the wait set (seen in CI, 2026-12-13)
+        while rclpy.ok() and not stop.is_set():  # bounded waits: SIGINT shuts the context down even
+            executor.spin_once(timeout_sec=0.5)  # when rclpy misses waking the wait set (CI, 2026-12-13)
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
     except Exception:

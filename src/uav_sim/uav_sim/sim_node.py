@@ -21,7 +21,9 @@ time. Topics (relative names, so a namespace or remapping moves them):
 from __future__ import annotations
 
 import math
+import signal
 import sys
+import threading
 
 import rclpy
 from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
@@ -187,14 +189,20 @@ class SimNode(Node):
 
 
 def main(args=None) -> None:
+    # SIGINT sets a flag and raises nothing. rclpy's own handler, which chains to this one, shuts
+    # the context down. Python's default would raise KeyboardInterrupt at whatever bytecode runs,
+    # e.g. inside a Future.__del__, where Python prints "Exception ignored ... KeyboardInterrupt"
+    # on stderr and swallows it (seen once in CI, 2026-12-17).
+    stop = threading.Event()
+    signal.signal(signal.SIGINT, lambda _signum, _frame: stop.set())
     rclpy.init(args=args)
     node, code = None, 0
     try:
         node = SimNode()
         executor = SingleThreadedExecutor()
         executor.add_node(node)
-        while rclpy.ok():  # bounded waits: SIGINT shuts the context down even when rclpy misses
-            executor.spin_once(timeout_sec=0.5)  # waking the wait set (seen in CI, 2026-12-13)
+        while rclpy.ok() and not stop.is_set():  # bounded waits: SIGINT shuts the context down even
+            executor.spin_once(timeout_sec=0.5)  # when rclpy misses waking the wait set (CI, 2026-12-13)
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
     except SystemExit as end:  # shutdown_at_end
