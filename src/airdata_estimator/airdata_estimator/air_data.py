@@ -8,7 +8,15 @@ with a standard deviation, a validity flag and the stall margin.
    (or a missing one) is withheld from the estimator, which then runs on f_z, GNSS and its
    turbulence model (mhe.py, ekf.py: "a sample without a pitot reading");
 2. the estimator (MHE or EKF) steps;
-3. the standard deviations are propagated to first order from the estimate's covariance of
+3. the cross-check (``Settings.cross_check_span``; on in ``real``, off in ``default``): the
+   :class:`~airdata_estimator.circle_fit.CircleFit` over the last full circle gives a second
+   steady wind from the wind triangle alone, and where the estimate's is farther from it
+   than the fit's own error (``cross_check_fit_error``), the estimate's steady-wind
+   covariance is widened by the excess, along the difference (``with_cross_check``). The
+   estimate is unchanged (the monitor and the next tick see the estimator's own); the
+   standard deviations below take the widened covariance. Why: in strong wind the MHE's
+   steady wind can settle metres per second off while its covariance says centimetres;
+4. the standard deviations are propagated to first order from the estimate's covariance of
    (x, p) and the sensor noise; the AHRS error is not in the estimation model, so its
    standard deviation (``Settings.attitude_std``) is added where it acts:
 
@@ -78,6 +86,7 @@ import math
 
 import numpy as np
 
+from .circle_fit import CircleFit, disagreement_covariance
 from .estimators import make_estimator
 from .model import FUNCTIONS, turbulence_intensity
 from .pitot_monitor import PitotMonitor
@@ -139,6 +148,20 @@ def with_steady_wind_floor(e: Estimate, floor: float) -> Estimate:
     return dataclasses.replace(e, cov=cov)
 
 
+def with_cross_check(e: Estimate, fit_wind_ne: np.ndarray | None, fit_error: float) -> Estimate:
+    """``e`` with the steady wind's north-east covariance widened by how far it is from the
+    circle fit's (circle_fit.disagreement_covariance; ``Settings.cross_check_fit_error``):
+    unchanged without a fit, or where the two agree within the fit's own error."""
+    if fit_wind_ne is None or not e.valid:
+        return e
+    extra = disagreement_covariance(np.asarray(fit_wind_ne, float) - np.asarray(e.p[0:2], float), fit_error)
+    if not extra.any():
+        return e
+    cov = np.array(e.cov, float)
+    cov[3:5, 3:5] += extra
+    return dataclasses.replace(e, cov=cov)
+
+
 def horizontal_std(cov: np.ndarray) -> float:
     """The largest standard deviation of a (3, 3) NED covariance's horizontal part, in any
     direction (m/s): the root of the north-east block's largest eigenvalue."""
@@ -195,6 +218,9 @@ def output_uncertainty(e: Estimate, sample: Sample, s: Settings) -> dict[str, fl
             "alpha_aero": math.sqrt(var_alpha_aero), "wind_cov": 0.5 * (wind_cov + wind_cov.T)}
 
 
+CROSS_CHECK_EVERY = 1.0  # s between circle fits (each a least-squares solve over the span)
+
+
 class AirDataEstimator:
     """The estimator named ``name`` (mhe, ekf) with the pitot monitor and the outputs' statistics."""
 
@@ -208,6 +234,8 @@ class AirDataEstimator:
         self.reset_reason = ""
         self._misfit = math.nan  # smoothed normalised squared residual
         self._misfit_time = 0.0  # s above the threshold
+        self.circle = CircleFit(settings.cross_check_span, settings.dt) if settings.cross_check_span > 0.0 else None
+        self.circle_fit = None  # the newest CircleFitResult (fitted every CROSS_CHECK_EVERY s)
 
     def misfit(self, e: Estimate, sample: Sample) -> float:
         """d of the module docstring at the newest sample."""
@@ -240,6 +268,18 @@ class AirDataEstimator:
                     f"deviations off for {self._misfit_time:.0f} s")
         return ""
 
+    def _cross_checked(self, e: Estimate, sample: Sample, fault: bool) -> Estimate:
+        """Feed the circle fit with the healthy sample, refit every CROSS_CHECK_EVERY s, and
+        widen ``e``'s steady-wind covariance by the disagreement (with_cross_check)."""
+        if self.circle is None:
+            return e
+        if not fault:
+            self.circle.add(sample)
+        if self.circle_fit is None or sample.t >= self.circle_fit.t + CROSS_CHECK_EVERY - 1e-9:
+            self.circle_fit = self.circle.fit() or self.circle_fit  # the last one holds between circles
+        return with_cross_check(e, None if self.circle_fit is None else self.circle_fit.wind_ne,
+                                self.s.cross_check_fit_error)
+
     @property
     def name(self) -> str:
         return self.core.name
@@ -254,6 +294,7 @@ class AirDataEstimator:
             self._reset(why)
             e = self.core.step(core_sample)  # the fresh prior's first (invalid) estimate: finite
         self.last = e
+        e = self._cross_checked(e, sample, fault)
         sd = output_uncertainty(e, sample, s)
         e = with_steady_wind_floor(e, s.wind_s_std_floor)  # as published (after the outputs: no double count)
         margin = e.alpha_aero - s.stall_alpha

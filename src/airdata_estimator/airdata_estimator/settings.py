@@ -106,6 +106,13 @@ class Settings:
     # wind_steady covariance, the estimate CSV's wind_s_n_std and wind_s_e_std) and across the
     # flight path (body y) to the total wind's and beta's. 0: off.
     wind_s_std_floor: float = 0.0
+    # Cross-check of the steady wind (circle_fit.py, air_data.with_cross_check): a least-squares
+    # wind-triangle fit over the last cross_check_span seconds (s; 0: off) once they hold a full
+    # circle; where the estimate's steady wind is farther from it than cross_check_fit_error
+    # (m/s, the fit's own horizontal error), the steady wind's covariance is widened by the
+    # excess, and with it every output's standard deviation. The estimate itself is unchanged.
+    cross_check_span: float = 0.0
+    cross_check_fit_error: float = 1.0
     beta_valid_std: float = 0.0349  # rad (2 deg): beta_valid falls above this standard deviation
     # m/s: wind_valid falls when the total wind's horizontal standard deviation (its largest, in
     # any direction) exceeds this: mostly the lateral gust no sensor sees (air_data.py). 0.5 m/s
@@ -158,6 +165,8 @@ class Settings:
             raise SettingsError("'gamma_std_floor' must be in [0, 0.5)")
         if not 0.0 <= self.alpha_aero_std_floor < 0.2:
             raise SettingsError("'alpha_aero_std_floor' must be in [0, 0.2) rad")
+        if not (0.0 <= self.cross_check_span <= 3600.0 and self.cross_check_fit_error >= 0.0):
+            raise SettingsError("'cross_check_span' must be in [0, 3600] s and 'cross_check_fit_error' non-negative")
         if not 0.0 <= self.wind_s_std_floor < 10.0:
             raise SettingsError("'wind_s_std_floor' must be in [0, 10) m/s")
         if any(not v >= 0.0 for v in self.attitude_std):

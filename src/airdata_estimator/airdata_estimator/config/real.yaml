@@ -95,3 +95,13 @@ alpha_aero_std_floor: 0.0075
 # turns and kept through the straight legs (0.40-0.54 without the AHRS yaw error; -0.24
 # even with the paper's sensors), and the floor covered it on 2 of 4 flights (0.47-1.00).
 wind_s_std_floor: 0.31
+# The steady wind's cross-check (settings.py, circle_fit.py): a wind-triangle fit over the last
+# 90 s once they hold a full circle (the paper flight's circles take 60-80 s). Its own error,
+# the gust's mean over 90 s, was 0.47-0.98 m/s (median per flight, p90 0.74-1.30) on the
+# training flights (realistic seeds 20-25) and 0.51-0.97 in 8-12 m/s winds (session 10's
+# flights, never reported): cross_check_fit_error 1.0 m/s. There the estimate and the fit
+# agree within it (0.30-1.04 m/s median), so the standard deviations barely change (airspeed
+# coverage 0.79 / 0.99 unchanged on seeds 21 / 23); in an 8 m/s wind with W6 8 (seed 62) the
+# MHE's steady wind is 2.7 m/s off and the fit 0.8: airspeed coverage 0.16 -> 0.98, steady
+# wind east 0.00 -> 1.00 (README "Other winds"). The estimate itself does not change.
+cross_check_span: 90.0

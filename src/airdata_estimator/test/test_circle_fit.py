@@ -1,0 +1,111 @@
+"""The circle fit and the cross-check it gives (circle_fit.py, air_data.with_cross_check)."""
+import math
+
+import numpy as np
+import pytest
+
+from airdata_estimator.air_data import AirDataEstimator, with_cross_check
+from airdata_estimator.circle_fit import CircleFit, disagreement_covariance
+from airdata_estimator.samples import Estimate, Sample, SolverInfo, rotation_nb
+from airdata_estimator.settings import load_settings
+
+GAMMA, C, WIND = 1.13, 0.05, np.array([-3.0, 7.0])  # the truth of the synthetic circle (NED wind, m/s)
+OK = SolverInfo("test", True, "ok", 1, 0.0, 0.0)
+
+
+def _circle_samples(duration, turn_rate=2 * math.pi / 80.0, dt=0.1, roll=0.35, noise=0.0, seed=0):
+    """Samples of a steady banked circle in a steady wind, exactly the fit's model: the
+    air-relative velocity in body axes is (gamma r, 0, c r), the ground velocity that plus
+    the wind; pitot r 17 m/s."""
+    rng = np.random.default_rng(seed)
+    out = []
+    for k in range(int(round(duration / dt))):
+        t = k * dt
+        euler = (roll, 0.04, math.remainder(turn_rate * t, 2 * math.pi))
+        R = rotation_nb(*euler)
+        r = 17.0 + 0.5 * math.sin(0.3 * t)  # the airspeed varies a little: gamma and the wind are apart
+        v_ned = R.T @ np.array([GAMMA * r, 0.0, C * r]) + np.array([*WIND, 0.0]) + noise * rng.standard_normal(3)
+        out.append(Sample(t, -9.81, 0.0, tuple(v_ned), euler, r, 100.0))
+    return out
+
+
+def test_a_full_circle_recovers_gamma_c_and_the_wind_exactly():
+    fit = CircleFit(span=90.0, dt=0.1)
+    for s in _circle_samples(100.0):
+        fit.add(s)
+    res = fit.fit()
+    assert res is not None and res.t == pytest.approx(99.9)
+    assert res.gamma == pytest.approx(GAMMA, abs=1e-9) and res.c == pytest.approx(C, abs=1e-9)
+    np.testing.assert_allclose(res.wind_ne, WIND, atol=1e-9)
+    assert res.rms < 1e-9
+
+
+def test_noise_gives_a_small_error_and_half_a_circle_gives_none():
+    fit = CircleFit(span=90.0, dt=0.1)
+    for s in _circle_samples(45.0):  # 45 s of an 80 s circle: heading spans 200 deg
+        fit.add(s)
+    assert fit.fit() is None
+    noisy = CircleFit(span=90.0, dt=0.1)
+    for s in _circle_samples(100.0, noise=0.5, seed=3):
+        noisy.add(s)
+    res = noisy.fit()
+    assert res is not None and np.linalg.norm(res.wind_ne - WIND) < 0.1 and abs(res.gamma - GAMMA) < 0.01
+    assert res.rms == pytest.approx(0.5, rel=0.1)  # the residual is the noise
+
+
+def test_samples_without_a_reading_are_left_out_and_too_few_give_none():
+    fit = CircleFit(span=90.0, dt=0.1)
+    for i, s in enumerate(_circle_samples(100.0)):
+        fit.add(s if i % 5 else Sample(s.t, s.fz, s.q, s.v_ned, s.euler, math.nan, s.h))  # 20 % missing
+    assert fit.fit() is None  # below the 90 % share of the span
+    fit = CircleFit(span=90.0, dt=0.1)
+    for i, s in enumerate(_circle_samples(100.0)):
+        fit.add(s if i % 20 else Sample(s.t, s.fz, s.q, s.v_ned, s.euler, math.nan, s.h))  # 5 % missing
+    res = fit.fit()
+    assert res is not None and res.gamma == pytest.approx(GAMMA, abs=1e-9)
+
+
+def test_disagreement_covariance_is_the_excess_along_the_difference():
+    assert not disagreement_covariance(np.array([0.6, 0.8]), 1.0).any()  # |d| = 1: explained by the fit
+    d = np.array([3.0, 4.0])  # |d| = 5
+    extra = disagreement_covariance(d, 1.0)
+    np.testing.assert_allclose(extra, 24.0 / 25.0 * np.outer(d, d))
+    assert extra @ np.array([4.0, -3.0]) == pytest.approx(np.zeros(2))  # nothing across d
+    assert float(np.array([0.6, 0.8]) @ extra @ np.array([0.6, 0.8])) == pytest.approx(24.0)  # 25 - 1
+
+
+def _estimate(wind_ne, valid=True):
+    p = np.array([*wind_ne, 0.0, 0.0118, 0.549, 1.1])
+    return Estimate(10.0, np.zeros(3), p, np.diag([1e-2] * 6 + [1e-8, 1e-6, 1e-6]), 18.0, 0.03, 0.03, 0.0, valid, OK)
+
+
+def test_with_cross_check_widens_only_the_steady_wind_and_leaves_the_estimate():
+    e = _estimate((0.0, 5.0))
+    assert with_cross_check(e, None, 1.0) is e
+    assert with_cross_check(e, np.array([0.5, 5.0]), 1.0) is e  # within the fit's error
+    assert with_cross_check(_estimate((0.0, 5.0), valid=False), np.array([4.0, 5.0]), 1.0).cov[3, 3] == 1e-2
+    out = with_cross_check(e, np.array([3.0, 5.0]), 1.0)  # 3 m/s north of the estimate
+    np.testing.assert_array_equal(out.p, e.p)
+    assert out.cov[3, 3] == pytest.approx(1e-2 + 8.0) and out.cov[4, 4] == pytest.approx(1e-2)
+    diff = out.cov - e.cov
+    diff[3, 3] = 0.0
+    assert not diff.any()
+
+
+def test_the_estimator_publishes_the_same_estimates_with_wider_stds_where_they_disagree():
+    """On the synthetic circle the MHE starts with no wind; with the cross-check its airspeed
+    and steady-wind standard deviations are at least as large on every tick and its estimates
+    the same; off (span 0, the default config's), nothing at all changes."""
+    samples = _circle_samples(130.0)
+    off = AirDataEstimator("ekf", load_settings("default"))
+    on = AirDataEstimator("ekf", load_settings("default", cross_check_span=90.0))
+    assert off.circle is None
+    wider = 0
+    for s in samples:
+        a, b = off.step(s), on.step(s)
+        np.testing.assert_array_equal(a.estimate.p, b.estimate.p)
+        assert b.airspeed_std >= a.airspeed_std - 1e-12
+        assert b.estimate.p_std[0] >= a.estimate.p_std[0] - 1e-12
+        wider += b.estimate.p_std[0] > a.estimate.p_std[0] + 1e-6 or b.estimate.p_std[1] > a.estimate.p_std[1] + 1e-6
+    assert on.circle_fit is not None and np.linalg.norm(on.circle_fit.wind_ne - WIND) < 1e-6
+    assert wider > 0  # some tick was off by more than the fit's error
