@@ -91,7 +91,10 @@ def test_estimator_node_on_the_simulator(launch, ros):
     assert st.skipped_ticks >= missed  # every tick without an estimate is counted
     assert wind and wind[-1].twist.twist.linear.x == pytest.approx(last.wind.x, abs=2.0)
     names = {s.name for d in diag for s in d.status}
-    assert {"airdata: input imu", "airdata: input pitot", "airdata: estimator", "airdata: pitot"} <= names
+    assert {"airdata: input imu", "airdata: input pitot", "airdata: estimator", "airdata: pitot",
+            "airdata: wind cross-check"} <= names
+    cross = [s for s in diag[-1].status if s.name == "airdata: wind cross-check"]
+    assert cross and cross[0].message.startswith(("agrees with the circle fit", "steady wind")), cross  # 130 s: circled
     # the outputs' statistics and flags (air_data.py): variances set, a healthy pitot, no stall
     assert all(v > 0.0 for v in (last.airspeed_variance, last.alpha_aero_variance, last.beta_variance,
                                  last.stall_margin_variance))

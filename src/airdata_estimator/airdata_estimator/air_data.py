@@ -8,7 +8,7 @@ with a standard deviation, a validity flag and the stall margin.
    (or a missing one) is withheld from the estimator, which then runs on f_z, GNSS and its
    turbulence model (mhe.py, ekf.py: "a sample without a pitot reading");
 2. the estimator (MHE or EKF) steps;
-3. the cross-check (``Settings.cross_check_span``; on in ``real``, off in ``default``): the
+3. the cross-check (``Settings.cross_check_span``; on in ``default`` and ``real``): the
    :class:`~airdata_estimator.circle_fit.CircleFit` over the last full circle gives a second
    steady wind from the wind triangle alone, and where the estimate's is farther from it
    than the fit's own error (``cross_check_fit_error``), the estimate's steady-wind
@@ -236,6 +236,7 @@ class AirDataEstimator:
         self._misfit_time = 0.0  # s above the threshold
         self.circle = CircleFit(settings.cross_check_span, settings.dt) if settings.cross_check_span > 0.0 else None
         self.circle_fit = None  # the newest CircleFitResult (fitted every CROSS_CHECK_EVERY s)
+        self.cross_check_distance = math.nan  # m/s, |fit - estimate| of the steady wind (NaN: no fit)
 
     def misfit(self, e: Estimate, sample: Sample) -> float:
         """d of the module docstring at the newest sample."""
@@ -277,8 +278,24 @@ class AirDataEstimator:
             self.circle.add(sample)
         if self.circle_fit is None or sample.t >= self.circle_fit.t + CROSS_CHECK_EVERY - 1e-9:
             self.circle_fit = self.circle.fit() or self.circle_fit  # the last one holds between circles
-        return with_cross_check(e, None if self.circle_fit is None else self.circle_fit.wind_ne,
-                                self.s.cross_check_fit_error)
+        if self.circle_fit is None or not e.valid:
+            self.cross_check_distance = math.nan
+            return e
+        self.cross_check_distance = float(np.linalg.norm(self.circle_fit.wind_ne - np.asarray(e.p[0:2], float)))
+        return with_cross_check(e, self.circle_fit.wind_ne, self.s.cross_check_fit_error)
+
+    def cross_check_status(self) -> tuple[bool, str]:
+        """(widening, message) for diagnostics: is the steady wind's covariance being widened
+        at the newest tick, and a line saying why."""
+        if self.circle is None:
+            return False, "off"
+        if not math.isfinite(self.cross_check_distance):
+            return False, "no full circle yet" if self.circle_fit is None else "no valid estimate"
+        d, limit = self.cross_check_distance, self.s.cross_check_fit_error
+        if d > limit:
+            return True, (f"steady wind {d:.1f} m/s from the circle fit (its error {limit:g} m/s): "
+                          "standard deviations widened")
+        return False, f"agrees with the circle fit ({d:.1f} m/s)"
 
     @property
     def name(self) -> str:

@@ -510,6 +510,14 @@ class EstimatorNode(Node):
                     KeyValue(key="threshold", value=f"{m.threshold:.3f}"),  # grows with the check's own spread
                     KeyValue(key="detections", value=str(m.detections))]
         arr.status.append(s)
+        widening, message = self.estimator.cross_check_status()
+        s = DiagnosticStatus(name="airdata: wind cross-check", hardware_id=self.estimator.name)
+        s.level, s.message = (DiagnosticStatus.WARN if widening else DiagnosticStatus.OK), message
+        fit = self.estimator.circle_fit
+        s.values = [KeyValue(key="distance_mps", value=f"{self.estimator.cross_check_distance:.2f}"),
+                    KeyValue(key="fit_time_s", value=f"{fit.t:.1f}" if fit else "-"),
+                    KeyValue(key="fit_gamma", value=f"{fit.gamma:.4f}" if fit else "-")]
+        arr.status.append(s)
         self.pub_diag.publish(arr)
 
     def destroy_node(self):

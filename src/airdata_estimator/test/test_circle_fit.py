@@ -95,9 +95,9 @@ def test_with_cross_check_widens_only_the_steady_wind_and_leaves_the_estimate():
 def test_the_estimator_publishes_the_same_estimates_with_wider_stds_where_they_disagree():
     """On the synthetic circle the MHE starts with no wind; with the cross-check its airspeed
     and steady-wind standard deviations are at least as large on every tick and its estimates
-    the same; off (span 0, the default config's), nothing at all changes."""
+    the same; off (span 0), nothing at all changes."""
     samples = _circle_samples(130.0)
-    off = AirDataEstimator("ekf", load_settings("default"))
+    off = AirDataEstimator("ekf", load_settings("default", cross_check_span=0.0))
     on = AirDataEstimator("ekf", load_settings("default", cross_check_span=90.0))
     assert off.circle is None
     wider = 0
@@ -109,3 +109,15 @@ def test_the_estimator_publishes_the_same_estimates_with_wider_stds_where_they_d
         wider += b.estimate.p_std[0] > a.estimate.p_std[0] + 1e-6 or b.estimate.p_std[1] > a.estimate.p_std[1] + 1e-6
     assert on.circle_fit is not None and np.linalg.norm(on.circle_fit.wind_ne - WIND) < 1e-6
     assert wider > 0  # some tick was off by more than the fit's error
+    assert off.cross_check_status() == (False, "off")
+    widening, message = on.cross_check_status()
+    d = np.linalg.norm(WIND - on.last.p[0:2])
+    assert on.cross_check_distance == pytest.approx(d)
+    assert widening == (d > 1.0) and message.startswith("steady wind" if widening else "agrees with the circle fit")
+
+
+def test_cross_check_status_before_the_first_circle():
+    on = AirDataEstimator("ekf", load_settings("default", cross_check_span=90.0))
+    for s in _circle_samples(30.0):
+        on.step(s)
+    assert on.circle_fit is None and on.cross_check_status() == (False, "no full circle yet")

@@ -48,3 +48,10 @@ kappa: -21.0               # eq. 34 (n_a + kappa = 3)
 arrival_mean: predicted    # eq. 39-40: the arrival mean is the UKF's prediction
 turbulence_w6: auto        # W6 from the estimated steady wind (the paper used the true 6 m/s)
 turbulence_w6_min: 1.0
+# The steady wind's cross-check (settings.py, circle_fit.py; real.yaml says how 90 s and 1 m/s
+# were chosen). It changes no estimate, only the standard deviations where the steady wind is
+# farther than 1 m/s from a wind-triangle fit over the last full circle. With this preset on
+# the paper scenario (tuning seeds 100, 101): steady wind 2-sigma coverage north 0.00 -> 0.54
+# and 0.00 -> 1.00 (seed 101's north wind is 1.1 m/s off), east 0.17 -> 0.75, 0.21 -> 1.00;
+# the paper's sensors in 8 m/s with W6 8 (session 10's flight, seed 62): airspeed 0.62 -> 0.99.
+cross_check_span: 90.0
