@@ -280,8 +280,10 @@ class AirDataEstimator:
             self.circle_fit = self.circle.fit() or self.circle_fit  # the last one holds between circles
         if self.circle_fit is None or not e.valid:
             self.cross_check_distance = math.nan
+            self.monitor.lift_suspect = False
             return e
         self.cross_check_distance = float(np.linalg.norm(self.circle_fit.wind_ne - np.asarray(e.p[0:2], float)))
+        self.monitor.lift_suspect = self.cross_check_distance > self.s.cross_check_fit_error  # from the next tick
         return with_cross_check(e, self.circle_fit.wind_ne, self.s.cross_check_fit_error)
 
     def cross_check_status(self) -> tuple[bool, str]:

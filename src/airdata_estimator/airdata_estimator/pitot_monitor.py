@@ -32,6 +32,16 @@ The threshold is set by what e does in healthy flight: an alpha error of 0.5 deg
 K C_L by about 15 % at cruise and Va_lift by 8 %; on realistic-sensor flights (seeds 1-4)
 the statistic stayed within 0.12 of zero, hence 0.15.
 
+Where the lift line itself is suspect, the check is too: while the estimator's steady wind is
+farther from the circle fit than the fit's own error (air_data.py's cross-check; in 8-12 m/s
+of wind the MHE's is 1.7-3.7 m/s off when the monitor arms), the lift coefficients were learnt
+on a wrong airspeed, and the statistic reached 0.17-0.25 on healthy pitots (seeds 57, 61, 62,
+false faults of 23-365 s, the threshold at its fixed 0.15). The fixed threshold
+``pitot_fault_threshold`` is then ``cross_check_fault_factor`` times larger (``lift_suspect``);
+the spread-based one is not scaled: where the check is already noisy it is large already,
+and doubling it as well hid a drift in 10 m/s of wind completely (seed 73: not detected, the
+airspeed followed the reading down to 4 m/s and the estimator diverged, 26 resets).
+
 The check needs learnt lift coefficients: it runs only from ``pitot_monitor_start`` seconds
 after the first valid estimate on, while the estimate is valid,
 K C_Lalpha is positive with a relative standard deviation below 25 %, and the wing carries
@@ -70,12 +80,18 @@ class PitotMonitor:
         self._spread2_past: collections.deque = collections.deque([0.0], maxlen=delay)
         self.detections = 0
         self._t_valid: float | None = None  # time of the first valid estimate
+        # set by AirDataEstimator while its cross-check finds the steady wind off (air_data.py):
+        # the lift line was then learnt on a wrong airspeed, and the threshold is
+        # cross_check_fault_factor times larger
+        self.lift_suspect = False
 
     @property
     def threshold(self) -> float:
         """pitot_fault_threshold, or pitot_fault_sigmas times the statistic's RMS in healthy
-        flight where that is larger."""
-        return max(self.s.pitot_fault_threshold, self.s.pitot_fault_sigmas * math.sqrt(self._spread2_past[0]))
+        flight where that is larger; while ``lift_suspect`` the first is cross_check_fault_factor
+        times larger (the second is the check's measured noise and stays)."""
+        floor = self.s.pitot_fault_threshold * (self.s.cross_check_fault_factor if self.lift_suspect else 1.0)
+        return max(floor, self.s.pitot_fault_sigmas * math.sqrt(self._spread2_past[0]))
 
     def consistency(self, sample: Sample, last: Estimate | None) -> float:
         """e = Va_pitot / Va_lift - 1 at this sample, or NaN where it cannot be checked."""

@@ -113,6 +113,10 @@ class Settings:
     # excess, and with it every output's standard deviation. The estimate itself is unchanged.
     cross_check_span: float = 0.0
     cross_check_fit_error: float = 1.0
+    # ... and while it widens, the pitot monitor's fixed threshold (pitot_fault_threshold, not
+    # the spread-based one) is this many times larger (pitot_monitor.py: the lift line was
+    # learnt on a wrong airspeed). 1: off.
+    cross_check_fault_factor: float = 1.0
     beta_valid_std: float = 0.0349  # rad (2 deg): beta_valid falls above this standard deviation
     # m/s: wind_valid falls when the total wind's horizontal standard deviation (its largest, in
     # any direction) exceeds this: mostly the lateral gust no sensor sees (air_data.py). 0.5 m/s
@@ -167,6 +171,8 @@ class Settings:
             raise SettingsError("'alpha_aero_std_floor' must be in [0, 0.2) rad")
         if not (0.0 <= self.cross_check_span <= 3600.0 and self.cross_check_fit_error >= 0.0):
             raise SettingsError("'cross_check_span' must be in [0, 3600] s and 'cross_check_fit_error' non-negative")
+        if not self.cross_check_fault_factor >= 1.0:
+            raise SettingsError("'cross_check_fault_factor' must be at least 1")
         if not 0.0 <= self.wind_s_std_floor < 10.0:
             raise SettingsError("'wind_s_std_floor' must be in [0, 10) m/s")
         if any(not v >= 0.0 for v in self.attitude_std):

@@ -345,3 +345,27 @@ def test_divergence_resets_to_the_prior_and_says_so(name):
             assert "standard deviations off for" in est.reset_reason
         else:
             assert est.resets == 0
+
+
+def test_a_suspect_lift_line_needs_a_larger_inconsistency():
+    """cross_check_fault_factor 2 while lift_suspect: the fixed threshold 0.1 becomes 0.2, so a
+    pitot 15 % low is not a fault and 25 % low is; with factor 1 the 15 % is found as before;
+    the spread-based threshold is not scaled."""
+    s = load_settings("default", pitot_monitor_start=0.0, pitot_bias_tau=1e9, pitot_fault_threshold=0.1,
+                      cross_check_fault_factor=2.0)
+    m = PitotMonitor(s)
+    _run(m, [1.0] * 100)
+    m.lift_suspect = True
+    assert m.threshold == pytest.approx(0.2)
+    assert not _run(m, [0.85] * 200, t0=10.0).any()
+    assert _run(m, [0.75] * 100, t0=30.0)[-1]
+    plain = PitotMonitor(load_settings("default", pitot_monitor_start=0.0, pitot_bias_tau=1e9,
+                                       pitot_fault_threshold=0.1, cross_check_fault_factor=1.0))
+    _run(plain, [1.0] * 100)
+    plain.lift_suspect = True  # no effect with the factor 1
+    assert _run(plain, [0.85] * 200, t0=10.0)[-1]
+    # the spread-based threshold (4 x RMS 0.1 = 0.4) is the check's own noise: not scaled
+    m._spread2_past[0] = 0.01  # the delayed mean square the threshold reads
+    assert m.threshold == pytest.approx(0.4)
+    m.lift_suspect = False
+    assert m.threshold == pytest.approx(0.4)

@@ -98,7 +98,9 @@ def test_the_estimator_publishes_the_same_estimates_with_wider_stds_where_they_d
     the same; off (span 0), nothing at all changes."""
     samples = _circle_samples(130.0)
     off = AirDataEstimator("ekf", load_settings("default", cross_check_span=0.0))
-    on = AirDataEstimator("ekf", load_settings("default", cross_check_span=90.0))
+    # the monitor's factor at 1: with it the pitot monitor would decide differently, and so
+    # would the estimator (tested in test_air_data.py)
+    on = AirDataEstimator("ekf", load_settings("default", cross_check_span=90.0, cross_check_fault_factor=1.0))
     assert off.circle is None
     wider = 0
     for s in samples:
@@ -121,3 +123,10 @@ def test_cross_check_status_before_the_first_circle():
     for s in _circle_samples(30.0):
         on.step(s)
     assert on.circle_fit is None and on.cross_check_status() == (False, "no full circle yet")
+
+
+def test_the_monitor_is_told_while_the_cross_check_widens():
+    on = AirDataEstimator("ekf", load_settings("default", cross_check_span=90.0))
+    for s in _circle_samples(130.0):
+        on.step(s)
+        assert on.monitor.lift_suspect == (on.cross_check_distance > 1.0)  # NaN (no fit): False

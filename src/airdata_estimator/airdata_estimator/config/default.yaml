@@ -55,3 +55,12 @@ turbulence_w6_min: 1.0
 # and 0.00 -> 1.00 (seed 101's north wind is 1.1 m/s off), east 0.17 -> 0.75, 0.21 -> 1.00;
 # the paper's sensors in 8 m/s with W6 8 (session 10's flight, seed 62): airspeed 0.62 -> 0.99.
 cross_check_span: 90.0
+# While the cross-check widens, the pitot monitor's fixed threshold doubles (0.15 -> 0.30;
+# its spread-based one is not scaled; pitot_monitor.py): on four flights in 8-12 m/s (seeds
+# 50, 57, 61, 62, realistic sensors, `real`) the lift check called a healthy pitot faulty for
+# 23-365 s (230-3650 ticks) with statistics of 0.17-0.25 against 0.15, each time while the
+# steady wind was 1.7-3.7 m/s from the fit; with 2: no false fault on any of them. The 6 m/s
+# flights' drifts (training seeds 20, 22, 24) are found at the same tick as with 1; a drift
+# in 10 m/s from 60 (seed 73) 27.3 s after it showed, against 20.2 s with 1 (and 2 false
+# alarms before it with 1, none with 2). Scaling the spread-based threshold too hid that drift.
+cross_check_fault_factor: 2.0

@@ -105,3 +105,12 @@ wind_s_std_floor: 0.31
 # MHE's steady wind is 2.7 m/s off and the fit 0.8: airspeed coverage 0.16 -> 0.98, steady
 # wind east 0.00 -> 1.00 (README "Other winds"). The estimate itself does not change.
 cross_check_span: 90.0
+# While the cross-check widens, the pitot monitor's fixed threshold doubles (0.15 -> 0.30;
+# its spread-based one is not scaled; pitot_monitor.py): on four flights in 8-12 m/s (seeds
+# 50, 57, 61, 62, realistic sensors, `real`) the lift check called a healthy pitot faulty for
+# 23-365 s (230-3650 ticks) with statistics of 0.17-0.25 against 0.15, each time while the
+# steady wind was 1.7-3.7 m/s from the fit; with 2: no false fault on any of them. The 6 m/s
+# flights' drifts (training seeds 20, 22, 24) are found at the same tick as with 1; a drift
+# in 10 m/s from 60 (seed 73) 27.3 s after it showed, against 20.2 s with 1 (and 2 false
+# alarms before it with 1, none with 2). Scaling the spread-based threshold too hid that drift.
+cross_check_fault_factor: 2.0
