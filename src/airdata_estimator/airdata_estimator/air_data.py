@@ -274,9 +274,8 @@ class AirDataEstimator:
         widen ``e``'s steady-wind covariance by the disagreement (with_cross_check)."""
         if self.circle is None:
             return e
-        if not fault:
-            self.circle.add(sample)
-        if self.circle_fit is None or sample.t >= self.circle_fit.t + CROSS_CHECK_EVERY - 1e-9:
+        added = not fault and self.circle.add(sample)  # refit only on new data (not while withheld)
+        if added and (self.circle_fit is None or sample.t >= self.circle_fit.t + CROSS_CHECK_EVERY - 1e-9):
             self.circle_fit = self.circle.fit() or self.circle_fit  # the last one holds between circles
         if self.circle_fit is None or not e.valid:
             self.cross_check_distance = math.nan

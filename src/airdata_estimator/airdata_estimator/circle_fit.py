@@ -50,14 +50,15 @@ class CircleFit:
         self._n = max(1, int(round(span / dt)))
         self._buf: collections.deque = collections.deque()
 
-    def add(self, sample: Sample) -> None:
-        """Keep the sample if its pitot reading and GNSS velocity are finite."""
+    def add(self, sample: Sample) -> bool:
+        """Keep the sample if its pitot reading, GNSS velocity and attitude are finite; True if kept."""
         v = np.asarray(sample.v_ned, float)
         if not (math.isfinite(sample.pitot) and np.all(np.isfinite(v)) and all(map(math.isfinite, sample.euler))):
-            return
+            return False
         self._buf.append((sample.t, rotation_nb(*sample.euler), v, float(sample.pitot), float(sample.euler[2])))
         while self._buf and self._buf[0][0] < sample.t - self.span + 0.5 * self.dt:
             self._buf.popleft()
+        return True
 
     def fit(self) -> CircleFitResult | None:
         """The fit over the buffered span, or None where it is not a full circle."""
