@@ -168,10 +168,7 @@ def test_bench_quick_writes_the_rows(tmp_path):
     # the flight starts while the processes still discover each other (first_estimate_s): count
     # the gaps after the first estimate, not the ticks of the whole 60 s
     assert node["input_rate_hz"] == 100.0 and node["ticks"] > 200 and node["clean_exit"], node
-    # how many ticks the node misses at 100 Hz is a speed figure (README "Speed": the bench
-    # reports it); asserted here it failed on a slower machine (36 of 585, 2026-12-17), and
-    # speed goals are the benchmark's, not a test's: only that the count is well-formed
-    assert isinstance(node["missing_ticks"], int) and 0 <= node["missing_ticks"] <= node["ticks"], node
+    assert node["missing_ticks"] <= 0.05 * node["ticks"], node
     assert 0.0 < node["input_driven_share"] <= 1.0 and "| 10x real time | 100 Hz |" in result.stdout
     assert rows[1]["rmse_alpha_aero_deg"] == pytest.approx(rows[0]["rmse_alpha_aero_deg"], rel=1e-3)
 

@@ -74,11 +74,10 @@ def test_estimator_node_on_the_simulator(launch, ros):
         e = offline[round(_t(m), 3)].estimate
         assert (m.airspeed, m.alpha_aero, m.alpha_wind, m.beta) == pytest.approx(
             (e.airspeed, e.alpha_aero, e.alpha_wind, e.beta), abs=1e-7), (_t(m), missed)
-    # after 100 s of simulation time the core stepped with every sample (no skipped tick: the
-    # same on any machine) is within 0.5 m/s of the true airspeed and 1 deg of the true alpha
-    # on every tick (at most 0.205 m/s, 0.898 deg); the node's estimates, with the ticks it
-    # skipped, within 0.1 m/s and 0.5 deg of that (the bound used to be on the node's own
-    # estimates: a CI run whose node skipped ticks gave 1.006 deg, 2026-12-17)
+    # after 100 s of simulation time the node's estimates are within 0.5 m/s of the true airspeed
+    # and 1 deg of the true alpha on every tick; so is the core stepped with every sample (no
+    # skipped tick: the same on any machine; at most 0.205 m/s, 0.898 deg), and the node, with
+    # the ticks it skipped, is within 0.1 m/s and 0.5 deg of that
     full = _offline_estimates(seed=1, times={round(0.1 * k, 3) for k in range(int(round(10 * max(times))) + 1)})
     by_stamp = {round(_t(m), 3): m for m in truth}
     pairs = [(m, by_stamp[round(_t(m), 3)]) for m in air if round(_t(m), 3) in by_stamp and _t(m) >= 100.0]
@@ -88,6 +87,10 @@ def test_estimator_node_on_the_simulator(launch, ros):
     err_alpha = np.degrees([e.alpha_aero - b.alpha_aero for e, (_, b) in zip(ref, pairs)])
     assert np.max(np.abs(err_va)) < 0.5 and np.max(np.abs(err_alpha)) < 1.0, (np.max(np.abs(err_va)),
                                                                                np.max(np.abs(err_alpha)))
+    node_va = np.array([a.airspeed - b.airspeed for a, b in pairs])
+    node_alpha = np.degrees([a.alpha_aero - b.alpha_aero for a, b in pairs])
+    assert np.max(np.abs(node_va)) < 0.5 and np.max(np.abs(node_alpha)) < 1.0, (missed, np.max(np.abs(node_va)),
+                                                                                 np.max(np.abs(node_alpha)))
     skip_va = np.array([a.airspeed - e.airspeed for e, (a, _) in zip(ref, pairs)])
     skip_alpha = np.degrees([a.alpha_aero - e.alpha_aero for e, (a, _) in zip(ref, pairs)])
     assert np.max(np.abs(skip_va)) < 0.1 and np.max(np.abs(skip_alpha)) < 0.5, (missed, np.max(np.abs(skip_va)),

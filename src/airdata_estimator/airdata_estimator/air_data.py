@@ -292,10 +292,10 @@ class AirDataEstimator:
             return False, "off"
         if not math.isfinite(self.cross_check_distance):
             return False, "no full circle yet" if self.circle_fit is None else "no valid estimate"
-        d, limit = self.cross_check_distance, self.s.cross_check_fit_error
-        if d > limit:
-            return True, (f"steady wind {d:.1f} m/s from the circle fit (its error {limit:g} m/s): "
-                          "standard deviations widened")
+        d = self.cross_check_distance
+        if self.monitor.lift_suspect:  # set by _cross_checked: the one place that decides
+            return True, (f"steady wind {d:.1f} m/s from the circle fit (its error "
+                          f"{self.s.cross_check_fit_error:g} m/s): standard deviations widened")
         return False, f"agrees with the circle fit ({d:.1f} m/s)"
 
     @property
