@@ -35,10 +35,14 @@ def test_estimator_node_on_the_simulator(launch, ros):
     from airdata_estimator.settings import load_settings
 
     make_estimator("mhe", load_settings("default"))
-    # input_delay 1 s (100 ms of wall time at 10x): the timer's fallback, which forms a sample
-    # from what is there, must not pre-empt an input that is only late on a busy machine
+    # input_delay 5 s (500 ms of wall time at 10x): the timer's fallback, which forms a sample
+    # from what is there (holding a late input's last value), must not pre-empt an input that
+    # is only late on a busy machine, or that tick is not the core's on the logged readings.
+    # (1 s, 100 ms of wall time, was too short on a 2-core machine whose latency p99 reached
+    # 100-130 ms at 10x: identity failed at t = 4.8 s by 5e-4 m/s, 2026-12-17.) The fallback
+    # itself is tested on the mavros-shaped topics below.
     est = launch.run("airdata_estimator", "estimator_node", "--ros-args", "-p", "use_sim_time:=true",
-                     "-p", "input_delay:=1.0")
+                     "-p", "input_delay:=5.0")
     ros.wait_for_publisher("airdata/air_data")  # this test hears the estimates from the first one
     sim = launch.run("uav_sim", "sim_node", "--ros-args", "-p", "real_time_factor:=10.0", "-p", "seed:=1",
                      "-p", "wait_for_subscribers:=1")
@@ -70,10 +74,11 @@ def test_estimator_node_on_the_simulator(launch, ros):
     times = [round(_t(m), 3) for m in air]
     offline = _offline_estimates(seed=1, times=set(times))
     assert _t(air[0]) == 0.0 and list(offline) == times, (_t(air[0]), missed)
+    timer_formed = sorted(round(_t(s), 3) for s in status if not s.input_driven)
     for m in air:
         e = offline[round(_t(m), 3)].estimate
         assert (m.airspeed, m.alpha_aero, m.alpha_wind, m.beta) == pytest.approx(
-            (e.airspeed, e.alpha_aero, e.alpha_wind, e.beta), abs=1e-7), (_t(m), missed)
+            (e.airspeed, e.alpha_aero, e.alpha_wind, e.beta), abs=1e-7), (_t(m), missed, timer_formed[:5])
     # after 100 s of simulation time the node's estimates are within 0.5 m/s of the true airspeed
     # and 1 deg of the true alpha on every tick; so is the core stepped with every sample (no
     # skipped tick: the same on any machine; at most 0.205 m/s, 0.898 deg), and the node, with

@@ -28,8 +28,9 @@ class NodeBenchError(Exception):
     user_error = True
 
 
-def measure(rtf: float, duration: float, skip: float) -> dict:
-    """Run sim_node at ``rtf`` x real time for ``duration`` s of flight; the latency row."""
+def measure(rtf: float, duration: float, skip: float, executor: str = "events") -> dict:
+    """Run sim_node at ``rtf`` x real time for ``duration`` s of flight; the latency row.
+    ``executor``: the estimator node's ``executor`` parameter (events, the default, or single)."""
     import numpy as np
     import rclpy
 
@@ -40,7 +41,7 @@ def measure(rtf: float, duration: float, skip: float) -> dict:
     logdir = log_dir("bench")
     status, est, truth = [], {}, {}
     nodes = NodeProcesses([  # the flight starts when the estimator listens (wait_for_subscribers)
-        ("airdata_estimator", "estimator_node", ["-p", "use_sim_time:=true"]),
+        ("airdata_estimator", "estimator_node", ["-p", "use_sim_time:=true", "-p", f"executor:={executor}"]),
         ("uav_sim", "sim_node", ["-p", f"real_time_factor:={rtf}", "-p", "seed:=0",
                                  "-p", f"duration:={duration + 2.0}", "-p", "wait_for_subscribers:=1"]),
     ], logdir)
@@ -78,7 +79,7 @@ def measure(rtf: float, duration: float, skip: float) -> dict:
     rms = {k: math.sqrt(float(np.mean(np.square(v)))) if v else math.nan for k, v in err.items()}
     stamps = sorted(_t(s) for s in status)
     first = min(status, key=_t)
-    return {"mode": "node", "window": 20, "real_time_factor": rtf, "input_rate_hz": 10.0 * rtf,
+    return {"mode": "node", "window": 20, "executor": executor, "real_time_factor": rtf, "input_rate_hz": 10.0 * rtf,
             "median_ms": float(np.median(lat)), "p90_ms": float(np.percentile(lat, 90)),
             "p99_ms": float(np.percentile(lat, 99)), "max_ms": float(np.max(lat)),
             "rmse_alpha_aero_deg": math.degrees(rms["alpha_aero"]), "rmse_beta_deg": math.degrees(rms["beta"]),

@@ -18,7 +18,12 @@ most 5 (half a second); older ones are given up and counted (``EstimatorStatus.s
 with the times whose inputs never came), so the executor is never blocked by a solve and
 the estimator never falls behind.
 (A skipped time leaves a gap the estimator's fixed-step model does not know of; at our
-solve times, about 3 ms of a 100 ms tick, it does not happen.)
+solve times, about 3 ms of a 100 ms tick, it does not happen at 10 Hz. At 100 Hz of inputs,
+the simulator at 10x real time on 2 cores, it does: see README "Speed".)
+
+The executor (``executor``): rclpy's C++ EventsExecutor by default (``make_executor``), the
+SingleThreadedExecutor on request or where this rclpy has none. The subscriptions use the
+sensor-data QoS (best effort) with a 50-deep queue.
 
 Inputs by role, each with a topic and a type parameter (profiles: ``profile:=uav_sim``,
 the default, or ``profile:=mavros``; any ``<role>_topic``/``<role>_type`` given overrides):
@@ -46,6 +51,7 @@ from __future__ import annotations
 
 import collections
 import concurrent.futures
+import gc
 import logging
 import math
 import signal
@@ -58,8 +64,13 @@ import rclpy
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from geometry_msgs.msg import PointStamped, QuaternionStamped, TwistStamped, TwistWithCovarianceStamped
 from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
+
+try:  # rclpy's C++ events executor (Jazzy's rclpy >= 7.1.4 has it; older ones do not)
+    from rclpy.experimental.events_executor import EventsExecutor
+except ImportError:
+    EventsExecutor = None
 from rclpy.node import Node
-from rclpy.qos import qos_profile_sensor_data
+from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 from sensor_msgs.msg import FluidPressure, Imu
 from std_msgs.msg import Float64
 
@@ -128,6 +139,7 @@ class EstimatorNode(Node):
         p("air_density", 1.225)  # kg/m^3, converts the pitot's differential pressure
         p("frame_id", "map")  # ENU frame of the published wind
         p("status_period", 1.0)  # s between /diagnostics messages
+        p("executor", "events")  # events (rclpy's C++ EventsExecutor) | single (SingleThreadedExecutor)
         for role in ("imu", "attitude", "gnss_velocity", "pitot", "altitude"):
             p(f"{role}_topic", "")
         p("attitude_type", "")
@@ -163,7 +175,10 @@ class EstimatorNode(Node):
                                  f"gnss_velocity_latency ({settings.gnss_velocity_latency} s)")
         self._body_velocities: list = []  # (stamp, FLU velocity) awaiting an attitude (body_flu frame)
 
-        qos = qos_profile_sensor_data
+        # sensor-data QoS (best effort, so any publisher matches) with a deeper queue than its 5:
+        # at 100 Hz a 5-deep queue overflows in a 50 ms stall of this process; 50 holds 0.5 s
+        qos = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=50, reliability=ReliabilityPolicy.BEST_EFFORT,
+                         durability=DurabilityPolicy.VOLATILE)
         c = self.cfg
         self.create_subscription(Imu, c["imu_topic"], self._on_imu, qos)
         if c["attitude_type"] == "quaternion_stamped":
@@ -185,8 +200,17 @@ class EstimatorNode(Node):
 
         self._worker = concurrent.futures.ThreadPoolExecutor(max_workers=1)
         self._busy = threading.Lock()
-        # the worker wakes the executor when it is free (_on_input runs there, where the inputs are)
-        self._wake = self.create_guard_condition(self._on_input)
+        self.executor_kind = g("executor")
+        if self.executor_kind not in ("events", "single"):
+            raise ParameterError(f"parameter 'executor' must be one of events, single, not '{self.executor_kind}'")
+        if self.executor_kind == "events" and EventsExecutor is None:
+            self.get_logger().warn("this rclpy has no EventsExecutor (rclpy.experimental): using the "
+                                   "SingleThreadedExecutor")
+            self.executor_kind = "single"
+        # the worker wakes the executor when it is free (_on_input runs there, where the inputs
+        # are): through a guard condition, or a task for the events executor (which has no guard
+        # conditions; its task queue is thread-safe), set by make_executor
+        self._wake = self.create_guard_condition(self._on_input).trigger if self.executor_kind == "single" else None
         self.counts = {"ticks": 0, "skipped": 0, "starved": 0, "failures": 0, "resets": 0, "non_finite": 0,
                        "input_driven": 0}
         self.latencies: collections.deque = collections.deque(maxlen=200)  # s, input in -> estimate out
@@ -202,6 +226,10 @@ class EstimatorNode(Node):
             f"estimator_node: {g('estimator')} (config {g('config')}, L = {settings.window}), profile "
             f"{g('profile')}, inputs {c['imu_topic']}, {c['attitude_topic']}, {c['gnss_velocity_topic']}, "
             f"{c['pitot_topic']}, {c['altitude_topic']}")
+        # The start-up's objects (rclpy, CasADi, the compiled functions: about 40 000) are never
+        # garbage: out of the collector's sight, a full collection took about 1 ms instead of
+        # 31-36 ms, a stall of 3 ticks at 100 Hz of inputs (bench node row, 2026-12-17).
+        gc.freeze()
 
     # --- inputs -------------------------------------------------------------------------
     def _add(self, role: str, t: float, values) -> None:
@@ -374,7 +402,7 @@ class EstimatorNode(Node):
             self.get_logger().error(f"estimator step failed at t = {samples[-1].t:.2f} s: {exc}")
         finally:
             self._busy.release()
-            self._wake.trigger()  # the inputs of the next sample may have come meanwhile
+            self._wake()  # the inputs of the next sample may have come meanwhile
 
     def _publish(self, out, formed: float, input_driven: bool) -> None:
         est = out.estimate
@@ -525,6 +553,23 @@ class EstimatorNode(Node):
         return super().destroy_node()
 
 
+def make_executor(node: EstimatorNode):
+    """The executor the ``executor`` parameter names, with the node added.
+
+    ``events`` (the default): rclpy's C++ EventsExecutor. With the SingleThreadedExecutor the
+    node's executor thread, which takes the input messages (six topics with /clock) and runs
+    the timers, used a whole core at 100 Hz of inputs (the simulator at 10x real time) and
+    starved the worker: 10-50 ticks skipped in 600-1200 (bench node row, 2026-12-17); with the
+    events executor it used about 70 % and skipped none."""
+    if node.executor_kind == "events":
+        executor = EventsExecutor()
+        node._wake = lambda: executor.create_task(node._on_input)
+    else:
+        executor = SingleThreadedExecutor()
+    executor.add_node(node)
+    return executor
+
+
 def main(args=None) -> None:
     # SIGINT sets a flag and raises nothing. rclpy's own handler, which chains to this one, shuts
     # the context down. Python's default would raise KeyboardInterrupt at whatever bytecode runs,
@@ -536,8 +581,7 @@ def main(args=None) -> None:
     node, code = None, 0
     try:
         node = EstimatorNode()
-        executor = SingleThreadedExecutor()
-        executor.add_node(node)
+        executor = make_executor(node)
         while rclpy.ok() and not stop.is_set():  # bounded waits: SIGINT shuts the context down even
             executor.spin_once(timeout_sec=0.5)  # when rclpy misses waking the wait set (CI, 2026-12-13)
     except (KeyboardInterrupt, ExternalShutdownException):

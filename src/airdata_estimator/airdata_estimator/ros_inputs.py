@@ -19,7 +19,6 @@ import dataclasses
 import math
 
 import numpy as np
-from scipy.spatial.transform import Rotation
 
 from .samples import Sample
 
@@ -47,11 +46,22 @@ def flu_to_frd(v) -> np.ndarray:
 
 
 def quaternion_enu_flu_to_euler_ned_frd(x: float, y: float, z: float, w: float) -> tuple[float, float, float]:
-    """Quaternion of FLU relative to ENU (ROS order) -> (roll, pitch, yaw) of FRD relative to NED."""
-    R_enu_flu = Rotation.from_quat([x, y, z, w]).as_matrix()
-    R_ned_frd = R_ENU_NED @ R_enu_flu @ R_FLU_FRD
-    yaw, pitch, roll = Rotation.from_matrix(R_ned_frd).as_euler("ZYX")
-    return float(roll), float(pitch), float(yaw)
+    """Quaternion of FLU relative to ENU (ROS order, normalised here) -> (roll, pitch, yaw) of
+    FRD relative to NED (ZYX Euler angles, rad; pitch in [-pi/2, pi/2]).
+
+    Closed form rather than scipy's ``Rotation`` (the same numbers to 1e-12, test_ros_inputs):
+    the node converts every attitude message here, and scipy took 236 us a call, this 13 us
+    (at 100 attitude messages a second: 2.4 % of a core against 0.1 %; 2026-12-17)."""
+    n = math.sqrt(x * x + y * y + z * z + w * w)
+    x, y, z, w = x / n, y / n, z / n, w / n
+    R_enu_flu = np.array([[1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
+                          [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
+                          [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)]])
+    R = R_ENU_NED @ R_enu_flu @ R_FLU_FRD  # FRD -> NED
+    roll = math.atan2(R[2, 1], R[2, 2])
+    pitch = math.asin(max(-1.0, min(1.0, -R[2, 0])))
+    yaw = math.atan2(R[1, 0], R[0, 0])
+    return roll, pitch, yaw
 
 
 def airspeed_from_differential_pressure(dp: float, rho: float) -> float:

@@ -21,6 +21,21 @@ def test_frames():
                                [math.radians(20), math.radians(10), math.pi / 2], atol=1e-12)
 
 
+def test_quaternion_conversion_matches_scipy_on_random_attitudes():
+    """The closed form against scipy's Rotation (the reference), on 500 random attitudes with
+    pitch within +-85 deg, and for a quaternion 5 % off unit length (normalised)."""
+    rng = np.random.default_rng(3)
+    R_enu_ned = np.array([[0.0, 1.0, 0.0], [1.0, 0.0, 0.0], [0.0, 0.0, -1.0]])
+    for _ in range(500):
+        roll, yaw = rng.uniform(-math.pi, math.pi, 2)
+        pitch = rng.uniform(-math.radians(85), math.radians(85))
+        R_ned_frd = Rotation.from_euler("ZYX", [yaw, pitch, roll]).as_matrix()
+        q = Rotation.from_matrix(R_enu_ned @ R_ned_frd @ np.diag([1.0, -1.0, -1.0])).as_quat()
+        got = quaternion_enu_flu_to_euler_ned_frd(*q)
+        np.testing.assert_allclose(np.angle(np.exp(1j * (np.array(got) - [roll, pitch, yaw]))), 0.0, atol=1e-9)
+        np.testing.assert_allclose(quaternion_enu_flu_to_euler_ned_frd(*(1.05 * q)), got, atol=1e-12)
+
+
 def test_pitot_pressure():
     assert airspeed_from_differential_pressure(0.5 * 1.225 * 18.0 ** 2, 1.225) == pytest.approx(18.0)
     assert airspeed_from_differential_pressure(-0.5 * 1.225 * 4.0, 1.225) == pytest.approx(-2.0)
