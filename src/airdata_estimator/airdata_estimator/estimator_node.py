@@ -260,7 +260,7 @@ class EstimatorNode(Node):
         self._add_attitude(_stamp(msg), (o.x, o.y, o.z, o.w))
 
     def _add_attitude(self, t: float, q) -> None:
-        if not (np.all(np.isfinite(q)) and abs(np.linalg.norm(q) - 1.0) < 0.1):
+        if not (all(map(math.isfinite, q)) and abs(math.sqrt(sum(c * c for c in q)) - 1.0) < 0.1):
             self._add("attitude", t, (math.nan,) * 3)  # counted as rejected
             return
         self._add("attitude", t, quaternion_enu_flu_to_euler_ned_frd(*q))
@@ -558,9 +558,9 @@ def make_executor(node: EstimatorNode):
 
     ``events`` (the default): rclpy's C++ EventsExecutor. With the SingleThreadedExecutor the
     node's executor thread, which takes the input messages (six topics with /clock) and runs
-    the timers, used a whole core at 100 Hz of inputs (the simulator at 10x real time) and
-    starved the worker: 10-50 ticks skipped in 600-1200 (bench node row, 2026-12-17); with the
-    events executor it used about 70 % and skipped none."""
+    the timers, used 70-100 % of a core at 100 Hz of inputs (the simulator at 10x real time
+    on 2 cores) and starved the worker; with the events executor 50-70 %. Skipped ticks in
+    four alternating 120 s runs: 13, 23, 0, 8 against 20, 7, 34, 20 (README "Speed")."""
     if node.executor_kind == "events":
         executor = EventsExecutor()
         node._wake = lambda: executor.create_task(node._on_input)

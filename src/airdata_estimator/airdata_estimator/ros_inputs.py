@@ -100,7 +100,7 @@ class InputBuffer:
         """Buffer a message; False (and counted) if rejected (NaN/Inf, duplicate, too old)."""
         v = np.asarray(values, dtype=float).ravel()
         self.stats.received += 1
-        if v.size != self.size or not np.all(np.isfinite(v)) or not math.isfinite(stamp):
+        if v.size != self.size or not all(map(math.isfinite, v.tolist())) or not math.isfinite(stamp):
             self.stats.rejected += 1
             return False
         if self.stamps and stamp <= self.stamps[-1]:
