@@ -26,7 +26,6 @@ do-mpc's ``make_step`` (IPOPT plus do-mpc's bookkeeping), what its user gets.
 """
 from __future__ import annotations
 
-import sys
 import time
 import warnings
 
@@ -39,63 +38,74 @@ def _import_do_mpc():
     return do_mpc
 
 
-def run(inputs, window: int):
-    """Replay the benchmark's samples through do-mpc's MHE: (estimate rows of every tick, and
-    per valid tick the IPOPT time (ms), the make_step time (ms) and the iterations, and the
-    number of failed solves), as ``cmd_bench.bench_row`` takes them."""
-    import numpy as np
-    from tqdm import tqdm
+class DoMpcReplay:
+    """The benchmark's samples through do-mpc's MHE, one ``step`` per sample; ``result()``:
+    (estimate rows of every tick, and per valid tick the IPOPT time (ms), the make_step time
+    (ms) and the iterations, and the number of failed solves), as ``cmd_bench.bench_row``
+    takes them."""
 
-    from airdata_estimator import model as m
-    from airdata_estimator.samples import SolverInfo, input_vector, make_estimate
-    from airdata_estimator.settings import load_settings
+    mode = "do-mpc"
 
-    do_mpc = _import_do_mpc()
-    s = load_settings("default", window=window)
-    dt = s.dt
-    mdl = do_mpc.model.Model("continuous", "SX")
-    x = mdl.set_variable("_x", "xt", (m.NX, 1))
-    u = mdl.set_variable("_u", "u", (m.NU, 1))
-    p = mdl.set_variable("_p", "p", (m.NP, 1))
-    mdl.set_rhs("xt", m.turbulence_rate(x, u, p), process_noise=True)
-    mdl.set_meas("z", m.measurement(x, u, p), meas_noise=True)
-    mdl.set_meas("u_meas", u, meas_noise=True)
-    mdl.setup()
+    def __init__(self, window: int, first_sample):
+        import numpy as np
 
-    mhe = do_mpc.estimator.MHE(mdl, ["p"])
-    mhe.settings.n_horizon = window
-    mhe.settings.t_step = dt
-    mhe.settings.meas_from_data = True
-    mhe.settings.collocation_deg = s.collocation_degree
-    mhe.settings.store_lagr_multiplier = False
-    mhe.settings.store_solver_stats = ["success", "t_wall_total", "iter_count"]
-    mhe.settings.supress_ipopt_output()
-    mhe.settings.nlpsol_opts.update({"ipopt.max_iter": s.max_iter, "ipopt.tol": s.tol, "record_time": True})
+        from airdata_estimator import model as m
+        from airdata_estimator.samples import input_vector
+        from airdata_estimator.settings import load_settings
 
-    first = input_vector(inputs[0])
-    h0 = float(first[7])
-    sigma = np.asarray(m.turbulence_intensity(h0, 6.0)).ravel()
-    scale = sigma * np.sqrt(2.0 * dt * 18.0 / np.asarray(m.length_scales(h0)).ravel())  # eq. 20, m/s per unit noise
-    # dx/dt = f + w_c held over dT adds dT w_c to x: eta = dT w_c / scale, weight 1/W_q
-    P_w = np.diag((dt / scale) ** 2 / np.asarray(s.W[:3]))
-    P_v = np.diag([1.0 / s.R_normal[0], 1.0 / s.R_normal[1], *(1.0 / np.asarray(s.W[3:7])), 1e8, 1e8, 1e8, 1e8])
-    P0 = np.asarray(s.P0)
-    mhe.set_default_objective(P_x=np.diag(s.arrival_weight / P0[:3]), P_v=P_v,
-                              P_p=np.diag(s.arrival_weight / P0[3:]), P_w=P_w)
-    big = 1e3  # do-mpc takes finite bounds best; the steady wind is unbounded in ours
-    mhe.bounds["lower", "_p_est", "p"] = np.maximum(np.asarray(s.p_min), -big)
-    mhe.bounds["upper", "_p_est", "p"] = np.minimum(np.asarray(s.p_max), big)
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore", FutureWarning)  # CasADi 3.8 on do-mpc's numpy calls (legacy result types)
-        mhe.setup()
-    mhe.x0 = np.asarray(s.x0)
-    mhe.p_est0 = np.asarray(s.p0)
-    mhe.u0 = first
-    mhe.set_initial_guess()
+        do_mpc = _import_do_mpc()
+        self.window = window
+        s = load_settings("default", window=window)
+        dt = s.dt
+        mdl = do_mpc.model.Model("continuous", "SX")
+        x = mdl.set_variable("_x", "xt", (m.NX, 1))
+        u = mdl.set_variable("_u", "u", (m.NU, 1))
+        p = mdl.set_variable("_p", "p", (m.NP, 1))
+        mdl.set_rhs("xt", m.turbulence_rate(x, u, p), process_noise=True)
+        mdl.set_meas("z", m.measurement(x, u, p), meas_noise=True)
+        mdl.set_meas("u_meas", u, meas_noise=True)
+        mdl.setup()
 
-    rows, step_ms, ipopt_ms, iterations, failed = [], [], [], [], 0
-    for k, sample in enumerate(tqdm(inputs, desc=f"bench do-mpc L={window}", unit="tick", file=sys.stderr,
-                                    leave=False, mininterval=1.0)):
+        mhe = do_mpc.estimator.MHE(mdl, ["p"])
+        mhe.settings.n_horizon = window
+        mhe.settings.t_step = dt
+        mhe.settings.meas_from_data = True
+        mhe.settings.collocation_deg = s.collocation_degree
+        mhe.settings.store_lagr_multiplier = False
+        mhe.settings.store_solver_stats = ["success", "t_wall_total", "iter_count"]
+        mhe.settings.supress_ipopt_output()
+        mhe.settings.nlpsol_opts.update({"ipopt.max_iter": s.max_iter, "ipopt.tol": s.tol, "record_time": True})
+
+        first = input_vector(first_sample)
+        h0 = float(first[7])
+        sigma = np.asarray(m.turbulence_intensity(h0, 6.0)).ravel()
+        scale = sigma * np.sqrt(2.0 * dt * 18.0 / np.asarray(m.length_scales(h0)).ravel())  # eq. 20, m/s per unit noise
+        # dx/dt = f + w_c held over dT adds dT w_c to x: eta = dT w_c / scale, weight 1/W_q
+        P_w = np.diag((dt / scale) ** 2 / np.asarray(s.W[:3]))
+        P_v = np.diag([1.0 / s.R_normal[0], 1.0 / s.R_normal[1], *(1.0 / np.asarray(s.W[3:7])), 1e8, 1e8, 1e8, 1e8])
+        P0 = np.asarray(s.P0)
+        mhe.set_default_objective(P_x=np.diag(s.arrival_weight / P0[:3]), P_v=P_v,
+                                  P_p=np.diag(s.arrival_weight / P0[3:]), P_w=P_w)
+        big = 1e3  # do-mpc takes finite bounds best; the steady wind is unbounded in ours
+        mhe.bounds["lower", "_p_est", "p"] = np.maximum(np.asarray(s.p_min), -big)
+        mhe.bounds["upper", "_p_est", "p"] = np.minimum(np.asarray(s.p_max), big)
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", FutureWarning)  # CasADi 3.8 on do-mpc's numpy calls (legacy result types)
+            mhe.setup()
+        mhe.x0 = np.asarray(s.x0)
+        mhe.p_est0 = np.asarray(s.p0)
+        mhe.u0 = first
+        mhe.set_initial_guess()
+        self.mhe = mhe
+        self.k = 0
+        self.rows, self.step_ms, self.ipopt_ms, self.iterations, self.failed = [], [], [], [], 0
+
+    def step(self, sample) -> None:
+        import numpy as np
+
+        from airdata_estimator.samples import SolverInfo, input_vector, make_estimate
+
+        mhe = self.mhe
         ut = input_vector(sample)
         y = np.concatenate([[sample.fz, ut[0]], ut])
         t0 = time.perf_counter()
@@ -104,14 +114,17 @@ def run(inputs, window: int):
         pe = np.asarray(mhe.p_est0.cat).ravel()  # the newest estimate (data._p holds the previous one)
         stats = mhe.solver_stats
         ok = bool(stats.get("success", False))
-        valid = k >= window
+        valid = self.k >= self.window
+        self.k += 1
         info = SolverInfo("do-mpc", ok, str(stats.get("return_status", "")), int(stats.get("iter_count", 0)),
                           elapsed, float("nan"))
         u_est = np.asarray(mhe.data._u[-1]).ravel()
-        rows.append(make_estimate(sample.t, xt, pe, np.zeros((9, 9)), u_est, sample.fz, valid, info).row())
+        self.rows.append(make_estimate(sample.t, xt, pe, np.zeros((9, 9)), u_est, sample.fz, valid, info).row())
         if valid:
-            step_ms.append(1e3 * elapsed)
-            ipopt_ms.append(1e3 * float(stats.get("t_wall_total", np.nan)))
-            iterations.append(info.iterations)
-            failed += not ok
-    return rows, ipopt_ms, step_ms, iterations, failed
+            self.step_ms.append(1e3 * elapsed)
+            self.ipopt_ms.append(1e3 * float(stats.get("t_wall_total", np.nan)))
+            self.iterations.append(info.iterations)
+            self.failed += not ok
+
+    def result(self):
+        return self.rows, self.ipopt_ms, self.step_ms, self.iterations, self.failed

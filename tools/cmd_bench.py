@@ -2,7 +2,10 @@
 
 One simulated flight of the ``paper`` scenario (seed 0, wind 6 m/s from 90 deg, W6 6;
 the first ``--duration`` seconds) is recorded once and replayed through each mode and
-window L, in one process, so that the ratios are fair. Per row: the solve time of each tick
+window L, in one process, so that the ratios are fair: in turns of 50 ticks (``BLOCK``),
+each replay keeping its own state, so that every mode sees the machine's slow and fast
+spells alike (on the CI machine of 2026-12-17 the same solve took 1.0-1.6 ms a tick from
+one minute-long run to the next; run one after another, the modes' ratios moved with that). Per row: the solve time of each tick
 (the NLP solver call alone: median, p90, p99, max), the whole tick (``step``: the window,
 the arrival-cost update, the solve, the outputs), iterations, failed solves, and the RMSE
 of alpha_aero, beta and airspeed after ``--skip`` seconds beside the trivial baselines.
@@ -88,30 +91,50 @@ def _percentiles(values_ms):
             "p99_ms": float(np.percentile(v, 99)), "max_ms": float(v.max())}
 
 
-def run_one(mode: str, window: int | None, inputs, truth, skip: float) -> dict:
-    """Replay ``inputs`` (estimator Samples) through one mode; timing, iterations and accuracy."""
+class Replay:
+    """One mode and window L on the benchmark's samples, one ``step`` per sample."""
+
+    def __init__(self, mode: str, window: int | None):
+        from airdata_estimator.estimators import make_estimator
+        from airdata_estimator.settings import load_settings
+
+        self.mode, self.window = mode, window
+        if mode == "ekf":
+            self.estimator = make_estimator("ekf", load_settings("default"))
+        else:
+            self.estimator = make_estimator("mhe", load_settings("default", window=window, **SOLVER_OF[mode]))
+        self.rows, self.solve_ms, self.tick_ms, self.iterations, self.failed = [], [], [], [], 0
+
+    def step(self, sample) -> None:
+        t0 = time.perf_counter()
+        est = self.estimator.step(sample)
+        elapsed = time.perf_counter() - t0
+        self.rows.append(est.row())
+        if est.valid:
+            self.solve_ms.append(1e3 * est.solver.solve_time)
+            self.tick_ms.append(1e3 * elapsed)
+            self.iterations.append(est.solver.iterations)
+            self.failed += not est.solver.success
+
+    def result(self):
+        return self.rows, self.solve_ms, self.tick_ms, self.iterations, self.failed
+
+
+BLOCK = 50  # ticks each replay runs before the next one's turn (module docstring)
+
+
+def replay_interleaved(replays: list, inputs) -> None:
+    """Step every replay through ``inputs`` in turns of BLOCK samples: each keeps its own
+    state, and all of them share the machine's slow and fast spells."""
     from tqdm import tqdm
 
-    from airdata_estimator.estimators import make_estimator
-    from airdata_estimator.settings import load_settings
-
-    if mode == "ekf":
-        estimator = make_estimator("ekf", load_settings("default"))
-    else:
-        estimator = make_estimator("mhe", load_settings("default", window=window, **SOLVER_OF[mode]))
-    rows, solve_ms, tick_ms, iterations, failed = [], [], [], [], 0
-    for s in tqdm(inputs, desc=f"bench {mode} L={window or '-'}", unit="tick", file=sys.stderr,
-                  leave=False, mininterval=1.0):
-        t0 = time.perf_counter()
-        est = estimator.step(s)
-        elapsed = time.perf_counter() - t0
-        rows.append(est.row())
-        if est.valid:
-            solve_ms.append(1e3 * est.solver.solve_time)
-            tick_ms.append(1e3 * elapsed)
-            iterations.append(est.solver.iterations)
-            failed += not est.solver.success
-    return bench_row(mode, window, rows, solve_ms, tick_ms, iterations, failed, truth, skip)
+    with tqdm(total=len(inputs) * len(replays), desc="bench", unit="tick", file=sys.stderr, leave=False,
+              mininterval=1.0) as bar:
+        for start in range(0, len(inputs), BLOCK):
+            for replay in replays:
+                for sample in inputs[start:start + BLOCK]:
+                    replay.step(sample)
+                bar.update(len(inputs[start:start + BLOCK]))
 
 
 def bench_row(mode: str, window: int | None, rows, solve_ms, tick_ms, iterations, failed: int, truth,
@@ -236,17 +259,23 @@ def main(args: argparse.Namespace) -> int:
                         SimConfig(wind=WindConfig(6.0, 90.0, 6.0), seed=0)).run(duration)
     truth = truth_columns(samples)
     inputs = [to_estimator_sample(s) for s in samples]
-    rows = []
+    replays = []
     for mode in [m for m in modes if m != "node"]:
         for window in ([None] if mode == "ekf" else windows):
             if mode == "do-mpc":
                 import bench_dompc
-                rows.append(bench_row(mode, window, *bench_dompc.run(inputs, window), truth, skip))
+                replays.append(bench_dompc.DoMpcReplay(window, inputs[0]))
             else:
-                rows.append(run_one(mode, window, inputs, truth, skip))
-            r = rows[-1]
-            sys.stderr.write(f"bench: {mode} L={window or '-'}: solve median {r['median_ms']:.2f} ms, "
-                             f"alpha_aero {r['rmse_alpha_aero_deg']:.3f} deg\n")
+                replays.append(Replay(mode, window))
+    sys.stderr.write(f"bench: {len(replays)} replays of {len(inputs)} ticks, in turns of {BLOCK} ...\n")
+    replay_interleaved(replays, inputs)
+    rows = []
+    for replay in replays:
+        mode, window = replay.mode, replay.window
+        rows.append(bench_row(mode, window, *replay.result(), truth, skip))
+        r = rows[-1]
+        sys.stderr.write(f"bench: {mode} L={window or '-'}: solve median {r['median_ms']:.2f} ms, "
+                         f"alpha_aero {r['rmse_alpha_aero_deg']:.3f} deg\n")
     print(f"airdata bench, {time.strftime('%Y-%m-%d')}, {machine()}")
     print(f"flight: paper scenario, seed 0, wind 6 m/s from 90 deg, {duration:g} s, RMSE after {skip:g} s; "
           f"paper: {PAPER_MS} ms per MHE iteration at L = 20 (2.5 GHz Core i7, MATLAB + CasADi + IPOPT)\n")
