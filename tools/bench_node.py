@@ -7,7 +7,9 @@ on a private ROS domain. From ``airdata/status``: per tick the node's latency (w
 from the input that completed the sample, or the timer tick that formed it, to the
 publication: ``EstimatorStatus.latency``), whether the tick was input-driven, and the
 skipped ticks; from ``airdata/air_data`` against ``truth/air_data``: the RMSE of the live
-estimates after ``skip`` seconds of flight.
+estimates after ``skip`` seconds of flight; from /proc: the CPU time the estimator node used
+per tick and the cores it and the simulator kept busy (what says whether a skipped tick is
+the node's or a full machine's).
 
 The estimator starts first; the simulator starts once this process has discovered the
 estimator's status publisher, and holds its flight until the estimator's subscriptions are
@@ -59,12 +61,18 @@ def measure(rtf: float, duration: float, skip: float, executor: str = "events") 
             if nodes.exited() or time.monotonic() - started > 60.0:
                 raise NodeBenchError(f"bench: estimator_node did not come up; see {logdir}")
         nodes.start()
+        cpu0, wall0 = None, math.nan  # from the first estimate on: the flight, not the start-up
         while not (status and _t(status[-1]) >= duration - 0.5):
+            if cpu0 is None and status:
+                cpu0 = {exe: nodes.cpu_seconds(exe) for exe in ("estimator_node", "sim_node")}
+                wall0, ticks0 = time.monotonic(), int(status[0].ticks)
             rclpy.spin_once(node, timeout_sec=0.05)
             if nodes.exited():
                 raise NodeBenchError(f"bench: a node exited early; see {logdir}")
             if time.monotonic() - started > duration / rtf + 120.0:
                 raise NodeBenchError(f"bench: the node run did not finish; see {logdir}")
+        cpu = {exe: nodes.cpu_seconds(exe) - cpu0[exe] for exe in cpu0}
+        wall, ticks = time.monotonic() - wall0, int(status[-1].ticks) - ticks0
         end = time.monotonic() + 0.5
         while time.monotonic() < end:
             rclpy.spin_once(node, timeout_sec=0.05)
@@ -89,4 +97,8 @@ def measure(rtf: float, duration: float, skip: float, executor: str = "events") 
             "missing_ticks": int(round((stamps[-1] - stamps[0]) / 0.1)) + 1 - len(stamps),
             "first_estimate_s": round(_t(first) - 0.1 * (first.ticks - 1), 3),  # the estimator's first tick
             "solve_median_ms": float(np.median([1e3 * s.solve_time for s in status])),
+            # CPU time per tick (all its threads: input messages, timers, the worker) and the
+            # share of one core it and the simulator used over the flight's wall time
+            "node_cpu_ms_per_tick": 1e3 * cpu["estimator_node"] / max(ticks, 1),
+            "node_cpu_cores": cpu["estimator_node"] / wall, "sim_cpu_cores": cpu["sim_node"] / wall,
             "clean_exit": nodes.clean()}

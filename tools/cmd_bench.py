@@ -181,13 +181,15 @@ def format_rows(rows: list[dict]) -> str:
 
 def format_node_rows(rows: list[dict]) -> str:
     out = ["| estimator_node | input rate | latency median ms | p90 | p99 | max | solve median ms | input-driven "
-           "ticks | ticks | skipped | missing | alpha_aero deg | beta deg | airspeed m/s |",
-           "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+           "ticks | ticks | skipped | missing | node CPU ms/tick | node cores | sim cores | alpha_aero deg | beta deg "
+           "| airspeed m/s |",
+           "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for r in rows:
         out.append(f"| {r['real_time_factor']:g}x real time | {r['input_rate_hz']:g} Hz | {r['median_ms']:.2f} | "
                    f"{r['p90_ms']:.2f} | {r['p99_ms']:.2f} | {r['max_ms']:.2f} | {r['solve_median_ms']:.2f} | "
                    f"{100 * r['input_driven_share']:.0f} % | {r['ticks']} | {r['skipped_ticks']} | "
-                   f"{r['missing_ticks']} | {r['rmse_alpha_aero_deg']:.3f} | {r['rmse_beta_deg']:.3f} | "
+                   f"{r['missing_ticks']} | {r['node_cpu_ms_per_tick']:.2f} | {r['node_cpu_cores']:.2f} | "
+                   f"{r['sim_cpu_cores']:.2f} | {r['rmse_alpha_aero_deg']:.3f} | {r['rmse_beta_deg']:.3f} | "
                    f"{r['rmse_airspeed_mps']:.4f} |")
     return "\n".join(out)
 

@@ -7,6 +7,7 @@ every thread's stack to the log; then SIGKILL), keeping the exit codes.
 """
 from __future__ import annotations
 
+import math
 import os
 import pathlib
 import random
@@ -91,6 +92,18 @@ class NodeProcesses:
                 abort_hung(p)
                 self.codes.append((name, f"killed (hung after SIGINT; stacks in {out.name})"))
             out.close()
+
+    def cpu_seconds(self, exe: str) -> float:
+        """CPU time (user + system, s) the running node ``exe`` has used so far, from
+        /proc/<pid>/stat (Linux); NaN where that cannot be read."""
+        for name, p, _ in self.procs:
+            if name == exe:
+                try:
+                    fields = pathlib.Path(f"/proc/{p.pid}/stat").read_text().rsplit(")", 1)[1].split()
+                    return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")  # utime, stime
+                except (OSError, ValueError, IndexError):
+                    return math.nan
+        return math.nan
 
     def clean(self) -> bool:
         return all(c == 0 for _, c in self.codes)
