@@ -227,6 +227,15 @@ def _flight(seed: int, duration: float):
     return Simulator(load_airframe("x8"), get_scenario("paper"), SimConfig(seed=seed)).run(duration)[1:]
 
 
+def test_estimator_node_rejects_an_unknown_executor(launch):
+    """A bad ``executor`` parameter: one line naming it, exit code 2, no traceback."""
+    proc = launch.run("airdata_estimator", "estimator_node", "--ros-args", "-p", "executor:=nope")
+    proc.expect_clean = False
+    assert proc.wait_for_exit(timeout=60.0) == 2, proc.stderr()
+    lines = [line for line in proc.stderr().splitlines() if line.strip()]
+    assert lines == ["estimator_node: error: parameter 'executor' must be one of events, single, not 'nope'"], lines
+
+
 def test_estimator_node_on_mavros_topics(launch, ros):
     """The mavros profile: Imu (orientation FLU->ENU), gps_vel (ENU), diff_pressure (Pa),
     rel_alt (Float64, no header), fed from a simulated flight on an accelerated /clock."""

@@ -64,17 +64,17 @@ import rclpy
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from geometry_msgs.msg import PointStamped, QuaternionStamped, TwistStamped, TwistWithCovarianceStamped
 from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
-
-try:  # rclpy's C++ events executor (Jazzy's rclpy >= 7.1.4 has it; older ones do not)
-    from rclpy.experimental.events_executor import EventsExecutor
-except ImportError:
-    EventsExecutor = None
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 from sensor_msgs.msg import FluidPressure, Imu
 from std_msgs.msg import Float64
 
 from airdata_msgs.msg import AeroCoefficients, AirData, EstimatorStatus
+
+try:  # rclpy's C++ events executor (this workspace's rclpy 7.1.6, Jazzy, has it; older releases may not)
+    from rclpy.experimental.events_executor import EventsExecutor
+except ImportError:
+    EventsExecutor = None
 
 from . import route_messages
 from .air_data import AirDataEstimator
