@@ -65,7 +65,7 @@ def measure(rtf: float, duration: float, skip: float, executor: str = "events") 
         while not (status and _t(status[-1]) >= duration - 0.5):
             if cpu0 is None and status:
                 cpu0 = {exe: nodes.cpu_seconds(exe) for exe in ("estimator_node", "sim_node")}
-                wall0, ticks0 = time.monotonic(), int(status[0].ticks)
+                wall0, ticks0 = time.monotonic(), int(status[-1].ticks)  # the ticks run by then
             rclpy.spin_once(node, timeout_sec=0.05)
             if nodes.exited():
                 raise NodeBenchError(f"bench: a node exited early; see {logdir}")

@@ -5,10 +5,11 @@ the first ``--duration`` seconds) is recorded once and replayed through each mod
 window L, in one process, so that the ratios are fair: in turns of 50 ticks (``BLOCK``),
 each replay keeping its own state, so that every mode sees the machine's slow and fast
 spells alike (on the CI machine of 2026-12-17 the same solve took 1.0-1.6 ms a tick from
-one minute-long run to the next; run one after another, the modes' ratios moved with that). Per row: the solve time of each tick
-(the NLP solver call alone: median, p90, p99, max), the whole tick (``step``: the window,
-the arrival-cost update, the solve, the outputs), iterations, failed solves, and the RMSE
-of alpha_aero, beta and airspeed after ``--skip`` seconds beside the trivial baselines.
+one minute-long run to the next; run one after another, the modes' ratios moved with that).
+Per row: the solve time of each tick (the NLP solver call alone: median, p90, p99, max), the
+whole tick (``step``: the window, the arrival-cost update, the solve, the outputs),
+iterations, failed solves, and the RMSE of alpha_aero, beta and airspeed after ``--skip``
+seconds beside the trivial baselines.
 The paper's figure (0.0520 s per MHE iteration at L = 20, 2.5 GHz Core i7, MATLAB + CasADi
 + IPOPT) is printed beside the table. A benchmark, not a test: nothing here fails on a
 slow machine.
@@ -131,10 +132,11 @@ def replay_interleaved(replays: list, inputs) -> None:
     with tqdm(total=len(inputs) * len(replays), desc="bench", unit="tick", file=sys.stderr, leave=False,
               mininterval=1.0) as bar:
         for start in range(0, len(inputs), BLOCK):
+            block = inputs[start:start + BLOCK]
             for replay in replays:
-                for sample in inputs[start:start + BLOCK]:
+                for sample in block:
                     replay.step(sample)
-                bar.update(len(inputs[start:start + BLOCK]))
+                bar.update(len(block))
 
 
 def bench_row(mode: str, window: int | None, rows, solve_ms, tick_ms, iterations, failed: int, truth,
