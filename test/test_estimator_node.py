@@ -301,5 +301,12 @@ def test_estimator_node_survives_bad_input(launch, ros):
     assert np.any((stamps >= 30.0) & (stamps <= 32.0))
     st = status[-1]
     assert st.rejected_inputs >= 10 and st.skipped_ticks >= 40 and st.resets >= 1
+    # each role's rejections are warned about, at most once in 5 s: one line for the ten NaN IMU
+    # messages (stamped 10.0-10.9 s, within 0.2 s of wall time), and the pitot's own line: the
+    # node's throttle (estimator_node._warn_throttled), which also spares the 0.85 ms rclpy's
+    # throttled logger spends per call before it decides
+    log = est.stderr()
+    assert log.count("rejected imu message stamped 10.") == 1, log
+    assert log.count("rejected pitot message stamped 12.") == 1, log
     # after the restart the estimates start again from the new clock
     assert any(_t(m) < 20.0 for m in air[before_restart:])

@@ -88,7 +88,7 @@ import numpy as np
 
 from .circle_fit import CircleFit, disagreement_covariance
 from .estimators import make_estimator
-from .model import FUNCTIONS, turbulence_intensity
+from .model import evaluate
 from .pitot_monitor import PitotMonitor
 from .samples import (COLUMNS, Estimate, Sample, input_vector, measurement_vector, model_sample, rotation_nb,
                       with_imu_pitch_offset)
@@ -181,7 +181,7 @@ def output_uncertainty(e: Estimate, sample: Sample, s: Settings) -> dict[str, fl
     ub = (R @ v_ned)[0]
     C_wb = R @ C_w @ R.T  # the total wind's covariance in body axes
     C_b = C_wb + sd_gnss2 * np.eye(3)  # covariance of v_r in body axes (the GNSS noise is isotropic)
-    sigma_v = float(np.asarray(turbulence_intensity(sample.h, s.w6(e.p[0:3]))).ravel()[1])
+    sigma_v = float(evaluate("sigma", sample.h, s.w6(e.p[0:3]))[1])
     C_beta = C_b.copy()
     lateral = s.wind_s_std_floor ** 2  # the steady wind's unseen error across the flight path
     C_beta[1, 1] = max(C_beta[1, 1], sigma_v ** 2 + sd_gnss2) + lateral  # + the unobserved lateral gust
@@ -242,9 +242,9 @@ class AirDataEstimator:
         """d of the module docstring at the newest sample."""
         sample, pitot_ok = model_sample(sample, self.s, e.x, e.p)  # what the estimator saw
         u = input_vector(sample)
-        r = measurement_vector(sample, u) - np.asarray(FUNCTIONS["h"](e.x, u, e.p)).ravel()
+        r = measurement_vector(sample, u) - evaluate("h", e.x, u, e.p)
         terms = r ** 2 / np.asarray(self.s.R_normal)
-        sigma = np.maximum(np.asarray(turbulence_intensity(sample.h, self.s.w6(e.p[0:3]))).ravel(), 0.05)
+        sigma = np.maximum(evaluate("sigma", sample.h, self.s.w6(e.p[0:3])), 0.05)
         return max(float(terms.mean() if pitot_ok else terms[0]), float(np.max((e.x / sigma) ** 2)))
 
     def _reset(self, why: str) -> None:

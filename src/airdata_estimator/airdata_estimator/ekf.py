@@ -23,6 +23,7 @@ import casadi as ca
 import numpy as np
 
 from . import model
+from .buffered import BufferedCall
 from .samples import (Estimate, Sample, SolverInfo, fz_gate, input_vector, make_estimate, measurement_vector,
                       model_sample)
 from .settings import Settings
@@ -42,9 +43,10 @@ class EKF:
         nxt = ca.vertcat(x + self.dt * model.turbulence_rate(x, u, p) + model.turbulence_noise(u, p, q[0:3], self.dt, w6),
                          p + q[3:9])
         z = model.measurement(x, u, p)
-        self._predict = ca.Function("ekf_predict", [sx, u, q, w6],
-                                    [ca.substitute(nxt, q, ca.DM.zeros(9)), ca.jacobian(nxt, sx), ca.jacobian(nxt, q)])
-        self._measure = ca.Function("ekf_measure", [sx, u], [z, ca.jacobian(z, sx)])
+        # called through buffered.BufferedCall (no DM conversion per call; one EKF steps at a time)
+        self._predict = BufferedCall(ca.Function("ekf_predict", [sx, u, q, w6], [
+            ca.substitute(nxt, q, ca.DM.zeros(9)), ca.densify(ca.jacobian(nxt, sx)), ca.densify(ca.jacobian(nxt, q))]))
+        self._measure = BufferedCall(ca.Function("ekf_measure", [sx, u], [z, ca.densify(ca.jacobian(z, sx))]))
         self.state = np.concatenate([settings.x0, settings.p0]).astype(float)
         self.P = np.diag(settings.P0).astype(float)
         self.Q = np.diag(settings.Q)
@@ -62,12 +64,11 @@ class EKF:
         z = measurement_vector(sample, u)
         self._q_recent.append(abs(sample.q))
         if self._u_prev is not None:  # predict over the interval from the previous sample
-            nxt, F, G = (np.asarray(m) for m in self._predict(self.state, self._u_prev, np.zeros(9),
-                                                               self.s.w6(self.state[3:6])))
+            nxt, F, G = self._predict(self.state, self._u_prev, np.zeros(9), self.s.w6(self.state[3:6]))
             self.state = nxt.ravel()
             self.P = F @ self.P @ F.T + G @ self.Q @ G.T
         R = np.diag(self.s.R_maneuver if max(self._q_recent) >= self.s.q_threshold else self.s.R_normal)
-        z_hat, H = (np.asarray(m) for m in self._measure(self.state, u))
+        z_hat, H = self._measure(self.state, u)
         R[0, 0] *= fz_gate(self.s, z[0] - z_hat.ravel()[0])  # Settings.fz_huber_k (1 when off)
         H, R, z, z_hat = H[rows], R[np.ix_(rows, rows)], z[rows], z_hat.ravel()[rows]
         S = H @ self.P @ H.T + R

@@ -173,6 +173,7 @@ class EstimatorNode(Node):
         if self.input_delay < settings.gnss_velocity_latency:
             raise ParameterError(f"parameter 'input_delay' ({self.input_delay} s) must be at least the config's "
                                  f"gnss_velocity_latency ({settings.gnss_velocity_latency} s)")
+        self._warned: dict[str, float] = {}  # key -> monotonic time it was last logged (_warn_throttled)
         self._body_velocities: list = []  # (stamp, FLU velocity) awaiting an attitude (body_flu frame)
 
         # sensor-data QoS (best effort, so any publisher matches) with a deeper queue than its 5:
@@ -235,10 +236,21 @@ class EstimatorNode(Node):
     def _add(self, role: str, t: float, values) -> None:
         """Buffer one input; a rejected one (NaN/Inf, duplicate or old stamp) is counted and warned about."""
         if not self.assembler.buffers[role].add(t, values):
-            self.get_logger().warn(f"rejected {role} message stamped {t:.3f} s (non-finite, duplicate or too old; "
-                                   f"{self.assembler.buffers[role].stats.rejected} so far)", throttle_duration_sec=5.0)
+            self._warn_throttled(f"rejected {role}", lambda: (
+                f"rejected {role} message stamped {t:.3f} s (non-finite, duplicate or too old; "
+                f"{self.assembler.buffers[role].stats.rejected} so far)"))
             return
         self._on_input()
+
+    def _warn_throttled(self, key: str, message, period: float = 5.0) -> None:
+        """A warning at most every ``period`` s per ``key``; ``message()`` makes the text. Checked
+        here, before the logger is called: rclpy's ``throttle_duration_sec`` decides after it has
+        looked up the caller (inspect, realpath), 0.85 ms a call even when nothing is logged, and
+        these warnings can come with every input message or tick (a rejected input, a pitot fault)."""
+        now = time.monotonic()
+        if now - self._warned.get(key, -math.inf) >= period:
+            self._warned[key] = now
+            self.get_logger().warn(message())
 
     def _now(self) -> float:
         return self.get_clock().now().nanoseconds * 1e-9
@@ -366,8 +378,8 @@ class EstimatorNode(Node):
             if sample is None:
                 self.counts["starved"] += 1  # attempts without every input (diagnostics)
                 if self._last_estimate is not None:
-                    self.get_logger().warn(f"no sample at t = {ts:.1f} s: stale or missing input "
-                                           f"{', '.join(missing)}", throttle_duration_sec=5.0)
+                    self._warn_throttled("no sample", lambda: (f"no sample at t = {ts:.1f} s: stale or missing "
+                                                               f"input {', '.join(missing)}"))
             else:
                 samples.append(sample)
         if not samples and not input_driven:
@@ -431,12 +443,12 @@ class EstimatorNode(Node):
         air.stall_margin, air.stall_margin_variance = out.stall_margin, out.stall_margin_std ** 2
         air.stall_warning = out.stall_warning
         if out.stall_warning:
-            self.get_logger().warn(f"stall warning: alpha {math.degrees(est.alpha_aero):.1f} deg, 2-sigma bound past "
-                                   f"the stall angle {math.degrees(self.settings.stall_alpha):.1f} deg",
-                                   throttle_duration_sec=5.0)
+            self._warn_throttled("stall", lambda: (
+                f"stall warning: alpha {math.degrees(est.alpha_aero):.1f} deg, 2-sigma bound past the stall angle "
+                f"{math.degrees(self.settings.stall_alpha):.1f} deg"))
         if out.pitot_fault:
-            self.get_logger().warn(f"pitot fault: {out.pitot_status}; airspeed from the aerodynamic model and GNSS",
-                                   throttle_duration_sec=5.0)
+            self._warn_throttled("pitot", lambda: (f"pitot fault: {out.pitot_status}; airspeed from the "
+                                                   f"aerodynamic model and GNSS"))
         self.pub_air.publish(air)
 
         coef = AeroCoefficients()

@@ -21,6 +21,7 @@ from __future__ import annotations
 
 import collections
 import functools
+import math
 import time
 
 import casadi as ca
@@ -72,6 +73,16 @@ def _ukf_map(s: Settings) -> BufferedCall:
     return BufferedCall(f)
 
 
+def heading_range(yaw) -> float:
+    """max - min of the headings ``yaw`` (rad) unwrapped (each step taken the short way round),
+    rad: np.unwrap's, in plain floats (a twentieth of its time on a window's 21 values)."""
+    turned = low = high = 0.0
+    for a, b in zip(yaw, yaw[1:]):
+        turned += (b - a + math.pi) % (2.0 * math.pi) - math.pi
+        low, high = min(low, turned), max(high, turned)
+    return high - low
+
+
 class MHE:
     """``step(sample) -> Estimate``, one NLP solve per tick."""
 
@@ -96,8 +107,7 @@ class MHE:
     # --- one tick ------------------------------------------------------------------------
     def excitation(self) -> float:
         """0..1: the heading change over the window / excitation_yaw_range (see Settings)."""
-        yaw = np.unwrap([item[0][6] for item in self.window])
-        return float(min(1.0, (yaw.max() - yaw.min()) / self.s.excitation_yaw_range))
+        return min(1.0, heading_range([item[0][6] for item in self.window]) / self.s.excitation_yaw_range)
 
     def _R(self) -> np.ndarray:
         q_max = max(abs(item[3]) for item in self.window)
@@ -169,7 +179,7 @@ class MHE:
         gate = np.ones(NZ)  # factors on this sample's measurement variances
         if self.s.fz_huber_k > 0.0:
             x_last, p_last = self._last
-            gate[0] = fz_gate(self.s, z[0] - float(np.asarray(model.FUNCTIONS["h"](x_last, u_tilde, p_last))[0, 0]))
+            gate[0] = fz_gate(self.s, z[0] - float(model.evaluate("h", x_last, u_tilde, p_last)[0]))
         self.window.append((u_tilde, z, sample.t, sample.q, wu, gate))
         if len(self.window) < self.L + 1:
             info = SolverInfo(self.nlp.name, True, "filling window", 0, 0.0, float("nan"))
@@ -178,12 +188,12 @@ class MHE:
         if self._prev_first is not None:
             self._update_arrival(R)
             self._correct_from_turbulence_mean()
-        U = np.column_stack([item[0] for item in self.window])
-        Z = np.column_stack([item[1] for item in self.window])
+        U = np.array([item[0] for item in self.window]).T
+        Z = np.array([item[1] for item in self.window]).T
         P_inv = np.linalg.inv(self.P_hat)
         P_inv = 0.5 * (P_inv + P_inv.T)
-        R_inv = (1.0 / R)[:, None] / np.column_stack([item[5] for item in self.window])
-        Wu_inv = 1.0 / np.column_stack([item[4] for item in self.window])
+        R_inv = (1.0 / R)[:, None] / np.array([item[5] for item in self.window]).T
+        Wu_inv = 1.0 / np.array([item[4] for item in self.window]).T
         par = parameters(U, Z, self.x_hat, self.p_hat, P_inv, R_inv, Wu_inv,
                          self.s.arrival_weight_at(self.excitation()), self.s.w6(self.p_hat[0:3]))
         w0 = self.nlp.initial_guess(self.x_hat, self.p_hat) if self._prev_w is None else self.nlp.shift(self._prev_w)

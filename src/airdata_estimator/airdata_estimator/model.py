@@ -30,7 +30,12 @@ Choices where the paper is ambiguous (see ../shared/notes/seed-errata.md):
 """
 from __future__ import annotations
 
+import threading
+
 import casadi as ca
+import numpy as np
+
+from .buffered import BufferedCall
 
 NX, NP, NU, NETA_U, NZ = 3, 6, 8, 4, 2
 H_MIN, H_MAX = 3.048, 304.8  # m
@@ -141,13 +146,28 @@ def _functions():
     dt = ca.SX.sym("dt")
     fz = ca.SX.sym("fz")
     w6 = ca.SX.sym("w6")
+    h = ca.SX.sym("h")
     return {
         "f": ca.Function("f", [x, u, p], [turbulence_rate(x, u, p)]),
         "w": ca.Function("w", [u, p, eta_vt, dt, w6], [turbulence_noise(u, p, eta_vt, dt, w6)]),
         "h": ca.Function("h", [x, u, p], [measurement(x, u, p)]),
         "outputs": ca.Function("outputs", [x, u, p, fz], [outputs(x, u, p, fz)]),
         "vbar": ca.Function("vbar", [u, p], [vbar_a(u, p)]),
+        "sigma": ca.Function("sigma", [h, w6], [turbulence_intensity(h, w6)]),
     }
 
 
 FUNCTIONS = _functions()
+_NUMERIC = threading.local()  # per thread: a BufferedCall's arrays serve one call at a time
+
+
+def evaluate(name: str, *args) -> np.ndarray:
+    """FUNCTIONS[name] at numbers (NumPy arrays or floats), its first output flattened (a new
+    array). The same numbers as ``FUNCTIONS[name](*args)``, without its per-call DM conversions
+    (buffered.py): 11-15 us a call instead of 50-105 us, for the estimators' per-tick
+    evaluations outside the NLP."""
+    calls = _NUMERIC.__dict__
+    call = calls.get(name)
+    if call is None:
+        call = calls[name] = BufferedCall(FUNCTIONS[name])
+    return call(*args)[0].ravel(order="F")

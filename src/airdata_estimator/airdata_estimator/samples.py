@@ -13,7 +13,7 @@ import math
 
 import numpy as np
 
-from .model import FUNCTIONS
+from .model import evaluate
 
 
 @dataclasses.dataclass(frozen=True)
@@ -158,6 +158,6 @@ class Estimate:
 
 def make_estimate(t: float, x, p, cov, u: np.ndarray, fz: float, valid: bool, solver: SolverInfo) -> Estimate:
     """The outputs at one sample from the state, parameters and the (corrected) input."""
-    Va, alpha_aero, alpha_wind, beta = (float(v) for v in np.asarray(FUNCTIONS["outputs"](x, u, p, fz)).ravel())
+    Va, alpha_aero, alpha_wind, beta = (float(v) for v in evaluate("outputs", x, u, p, fz))
     return Estimate(t, np.asarray(x, float).ravel(), np.asarray(p, float).ravel(), np.array(cov, float),
                     Va, alpha_aero, alpha_wind, beta, valid, solver)

@@ -78,3 +78,32 @@ def test_alpha_aero_falls_back_outside_the_linear_lift_range(kcla):
     x, p, u = np.zeros(3), np.array([0, 0, 0, 0.01, kcla, 1.0]), _u()
     Va, a_aero, a_wind, beta = np.asarray(F["outputs"](x, u, p, -9.81)).ravel()
     assert a_aero == a_wind
+
+
+def test_evaluate_gives_the_functions_numbers():
+    """model.evaluate (buffered, no DM conversion) against the ordinary call, at drawn inputs."""
+    from airdata_estimator.model import evaluate
+    rng = np.random.default_rng(3)
+    for _ in range(50):
+        x = rng.normal(0.0, 1.0, 3)
+        u = _u(vb=rng.normal((18.0, 0.0, 1.0), 2.0), pitot=rng.uniform(10, 25),
+               euler=rng.uniform(-1.0, 1.0, 3), h=rng.uniform(0.0, 400.0))
+        p = np.array([*rng.normal(0.0, 5.0, 3), rng.uniform(0, 0.05), rng.uniform(0.1, 1.0), rng.uniform(0.8, 1.3)])
+        fz, w6 = rng.uniform(-15.0, -5.0), rng.uniform(0.0, 12.0)
+        np.testing.assert_array_equal(evaluate("outputs", x, u, p, fz), np.asarray(F["outputs"](x, u, p, fz)).ravel())
+        np.testing.assert_array_equal(evaluate("h", x, u, p), np.asarray(F["h"](x, u, p)).ravel())
+        np.testing.assert_array_equal(evaluate("sigma", u[7], w6), np.asarray(F["sigma"](u[7], w6)).ravel())
+
+
+def test_evaluate_is_safe_across_threads():
+    """Each thread has its own buffers: concurrent calls do not mix their numbers."""
+    import concurrent.futures
+    from airdata_estimator.model import evaluate
+
+    def run(k):
+        x, p = np.full(3, 0.1 * k), np.array([k, -k, 0.0, 0.01, 0.5, 1.0])
+        return all(np.array_equal(evaluate("h", x, _u(), p), np.asarray(F["h"](x, _u(), p)).ravel())
+                   for _ in range(300))
+
+    with concurrent.futures.ThreadPoolExecutor(4) as pool:
+        assert all(pool.map(run, range(8)))
