@@ -179,6 +179,7 @@ def test_bench_quick_writes_the_rows(tmp_path):
     (("tune-check", "--variants", "fz_var*4,warp"), "tune-check: unknown variant 'warp'"),
     (("tune-check", "--config", "nosuch"), "nosuch"),
     (("reproduce-realistic", "--wind-speed", "-1"), "--wind-speed and --w6 must be non-negative, not -1 and 6"),
+    (("evaluate", "e.csv", "--truth", "f.csv", "--fault-at", "-1"), "--fault-at must be a non-negative number of seconds"),
 ])
 def test_bench_bad_input(args, message):
     result = airdata(*args)

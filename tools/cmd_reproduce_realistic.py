@@ -13,8 +13,8 @@ latency, stepped through the pitot monitor and the MHE, evaluated against its tr
   gamma after 200 s against the true scale 1.15 and against the effective scale
   (u_r over the healthy reading: the pitot's 0.3 m/s offset makes it 1.128 at 18 m/s);
 - faults: each of pitot_blocked, pitot_drift, pitot_dropout at ``--fault-at`` s on the
-  first three seeds: detection delay after the fault became visible (evaluation.py), false
-  alarms before, airspeed RMSE while it is visible;
+  first three seeds: detection delay after the fault became visible (evaluation.py; negative:
+  found before it showed), false alarms before the fault's start, airspeed RMSE from it;
 - false alarms: ``--free`` fault-free 600 s flights (seeds 10, 11, ...).
 
 Prints the tables with each target of the issue and MET/MISSED; ``--json`` keeps every number.
@@ -73,8 +73,9 @@ def simulate_flight(path, seed: int, duration: float, fault: str | None = None, 
     write_flight_log(path, Simulator(load_airframe("x8"), get_scenario("paper"), cfg).run(duration))
 
 
-def estimate_and_score(path, settings, skip: float) -> dict:
-    """Estimate a logged flight as ``./airdata estimate`` does (pitot monitor + MHE) and score it."""
+def estimate_and_score(path, settings, skip: float, fault_at: float | None = None) -> dict:
+    """Estimate a logged flight as ``./airdata estimate`` does (pitot monitor + MHE) and score it
+    (``fault_at``: the start of the flight's pitot fault, as ``evaluate --fault-at``)."""
     from airdata_estimator.air_data import ALL_COLUMNS, AirDataEstimator
     from airdata_estimator.evaluation import evaluate, read_truth
     from airdata_estimator.flightlog import read_flight_log
@@ -85,7 +86,7 @@ def estimate_and_score(path, settings, skip: float) -> dict:
     est = AirDataEstimator("mhe", settings)
     rows = np.array([est.step(s).full_row() for s in samples])
     cols = {c: rows[:, i] for i, c in enumerate(ALL_COLUMNS)}
-    ev = evaluate(cols, truth, skip)
+    ev = evaluate(cols, truth, skip, fault_at=fault_at)
     late = cols["t"] >= 200.0
     return {"rmse": ev.rmse, "baselines": ev.baselines, "coverage": ev.coverage, "beta_valid": ev.beta_valid,
             "wind_valid": ev.wind_valid, "pitot_fault": ev.pitot_fault, "coefficients": ev.coefficients,
@@ -114,7 +115,8 @@ def _run(job):
     with tempfile.TemporaryDirectory() as tmp:
         flight = pathlib.Path(tmp) / "flight.csv"
         simulate_flight(flight, seed, duration, fault, wind)
-        scores = estimate_and_score(flight, load_settings(config), skip)
+        fault_at = None if fault is None else float(fault.split("@")[1])
+        scores = estimate_and_score(flight, load_settings(config), skip, fault_at)
     return {"kind": kind, "seed": seed, "fault": fault, **scores}
 
 
@@ -196,8 +198,8 @@ def main(args: argparse.Namespace) -> int:
     ok_delay, ok_rmse = True, True
     for r in sorted(faults, key=lambda r: (r["fault"], r["seed"])):
         f = r["pitot_fault"]
-        delay = f.get("delay_s")
-        ok_delay &= delay is not None and delay <= 5.0
+        delay = f.get("delay_s")  # None with a detection: before it ever showed
+        ok_delay &= f.get("detected_at_s") is not None and (delay is None or delay <= 5.0)
         ok_rmse &= (f.get("airspeed_rmse_during_fault_mps") or 99) <= 1.5
         fmt = lambda v: "-" if v is None else f"{v:.1f}" if isinstance(v, float) else str(v)  # noqa: E731
         print(f"| {r['fault'].split('@')[0]} | {r['seed']} | {fmt(f.get('visible_from_s'))} | {fmt(f.get('detected_at_s'))} "
@@ -205,7 +207,7 @@ def main(args: argparse.Namespace) -> int:
               f"| {f.get('airspeed_rmse_raw_pitot_during_fault_mps', float('nan')):.3f} |")
     free = [r for r in results if r["kind"] == "free"]
     alarms = sum(r["pitot_fault"].get("false_alarms", 0) for r in free)
-    print(f"\n- each fault detected within 5 s of becoming visible: {_verdict(ok_delay)}")
+    print(f"\n- each fault detected within 5 s of becoming visible (or before): {_verdict(ok_delay)}")
     print(f"- airspeed RMSE during the fault <= 1.5 m/s: {_verdict(ok_rmse)}")
     print(f"- false detections over {len(free)} fault-free 600 s flights: {alarms} -> {_verdict(alarms == 0)}")
     if args.json:

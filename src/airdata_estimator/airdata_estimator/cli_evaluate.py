@@ -29,6 +29,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--truth", required=True, help="the simulated flight log with its true_* columns")
     parser.add_argument("--skip", type=float, default=100.0, help="seconds left out at the start (default 100)")
     parser.add_argument("--airframe", default="x8", help="airframe (name or .yaml) of the lift-coefficient references")
+    parser.add_argument("--fault-at", type=float, metavar="T",
+                        help="a pitot fault's start, s, where known (the simulator's --fault KIND@T): alarms from then "
+                             "on are not false, the airspeed RMSE during the fault counts from then")
     parser.add_argument("--compare", help="a second estimate CSV (e.g. the EKF's) to plot beside the first")
     parser.add_argument("--json", help="write the metrics as JSON")
     parser.add_argument("--plots", help="folder for PNG figures 5-10")
@@ -37,15 +40,17 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 def main(args: argparse.Namespace) -> int:
     if not args.skip >= 0.0:
         raise FlightLogError(f"--skip must be a non-negative number of seconds, not {args.skip}")
+    if args.fault_at is not None and not args.fault_at >= 0.0:
+        raise FlightLogError(f"--fault-at must be a non-negative number of seconds, not {args.fault_at}")
     truth = read_truth(args.truth)
     reference = airframe_reference(_airframe_file(args.airframe))
     label = pathlib.Path(args.estimate).stem
-    ev = evaluate(read_estimate(args.estimate), truth, args.skip, reference)
+    ev = evaluate(read_estimate(args.estimate), truth, args.skip, reference, args.fault_at)
     print(format_table(ev, label[:10]))
     evs = {label: ev}
     if args.compare:
         label2 = pathlib.Path(args.compare).stem
-        ev2 = evaluate(read_estimate(args.compare), truth, args.skip, reference)
+        ev2 = evaluate(read_estimate(args.compare), truth, args.skip, reference, args.fault_at)
         print()
         print(format_table(ev2, label2[:10]))
         evs[label2] = ev2

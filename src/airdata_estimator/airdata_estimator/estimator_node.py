@@ -548,7 +548,8 @@ class EstimatorNode(Node):
         s.message = m.status
         s.values = [KeyValue(key="consistency", value=f"{m.statistic:.3f}"),
                     KeyValue(key="threshold", value=f"{m.threshold:.3f}"),  # grows with the check's own spread
-                    KeyValue(key="detections", value=str(m.detections))]
+                    KeyValue(key="detections", value=str(m.detections)),
+                    KeyValue(key="frozen_ratio", value=f"{m.frozen_ratio:.3f}")]  # pitot_frozen_ratio's
         arr.status.append(s)
         widening, message = self.estimator.cross_check_status()
         s = DiagnosticStatus(name="airdata: wind cross-check", hardware_id=self.estimator.name)

@@ -16,6 +16,10 @@ With a ``pitot_fault`` column and the log's ``true_pitot`` (what a healthy pitot
 pitot faults are scored: a fault is visible from the first second in which the reading
 (mean over 1 s) is off the healthy reading by more than ``VISIBLE_MPS`` or missing; detection
 delay from then; alarms before it are false; the airspeed RMSE while the fault is visible.
+Where the fault's start is known (``fault_at``: the simulator's ``--fault KIND@T``), alarms from
+then on are not false (a blocked pitot can be found before its reading is 1 m/s off, which
+may take minutes), the detection is the first alarm from then (its delay after the fault
+became visible negative when it came first), and the airspeed RMSE counts from the start.
 """
 from __future__ import annotations
 
@@ -102,8 +106,9 @@ def _on_flagged(flag: np.ndarray, keep: np.ndarray, err: dict, base: dict, names
 
 
 def evaluate(est: dict[str, np.ndarray], truth: dict[str, np.ndarray], skip_s: float = 100.0,
-             reference: dict[str, float] | None = None) -> Evaluation:
-    """RMSE of ``est`` against ``truth`` (aligned on the estimate's times), after ``skip_s``."""
+             reference: dict[str, float] | None = None, fault_at: float | None = None) -> Evaluation:
+    """RMSE of ``est`` against ``truth`` (aligned on the estimate's times), after ``skip_s``;
+    ``fault_at``: a pitot fault's start, s, where it is known (module docstring)."""
     t_est, t_tr = est["t"], truth["t"]
     if t_est.size == 0:
         raise FlightLogError("the estimate has no rows")
@@ -164,7 +169,7 @@ def evaluate(est: dict[str, np.ndarray], truth: dict[str, np.ndarray], skip_s: f
         healthy = keep & (np.abs(tr["pitot"] - tr["true_pitot"]) < VISIBLE_MPS)
         if healthy.any():
             coefficients["gamma_effective_truth"] = float(np.median(ur[healthy] / tr["true_pitot"][healthy]))
-    pitot_fault = _pitot_fault_scores(t, est, tr, err) if ("pitot_fault" in est and "true_pitot" in tr) else {}
+    pitot_fault = _pitot_fault_scores(t, est, tr, err, fault_at) if ("pitot_fault" in est and "true_pitot" in tr) else {}
     # wind error in body axes (Fig. 7)
     wind_err = np.column_stack([err["wind_n_mps"], err["wind_e_mps"], err["wind_d_mps"]])
     body_err = np.array([rotation_nb(r, p, y) @ e for r, p, y, e in zip(tr["roll"], tr["pitch"], tr["yaw"], wind_err)])
@@ -174,15 +179,17 @@ def evaluate(est: dict[str, np.ndarray], truth: dict[str, np.ndarray], skip_s: f
                       pitot_fault, wind_valid)
 
 
-def _pitot_fault_scores(t, est, tr, err) -> dict[str, float | None]:
-    """When a pitot fault became visible, when it was detected, false alarms, airspeed RMSE during it."""
+def _pitot_fault_scores(t, est, tr, err, fault_at: float | None = None) -> dict[str, float | None]:
+    """When a pitot fault became visible, when it was detected, false alarms, airspeed RMSE during
+    it (from ``fault_at`` where it is known, else from when it became visible)."""
     dev = np.abs(tr["pitot"] - tr["true_pitot"])
     n = max(1, int(round(1.0 / np.median(np.diff(t))))) if t.size > 1 else 1
     mean_dev = np.convolve(np.nan_to_num(dev, nan=np.inf), np.ones(n) / n, mode="full")[:dev.size]  # last second
     visible = (mean_dev > VISIBLE_MPS) | ~np.isfinite(tr["pitot"])
     flagged = est["pitot_fault"] > 0.5
     t_visible = float(t[np.argmax(visible)]) if visible.any() else None
-    after = t >= (t_visible if t_visible is not None else np.inf)
+    start = fault_at if fault_at is not None else t_visible
+    after = t >= (start if start is not None else np.inf) - 1e-9
     detected = flagged & after
     t_detect = float(t[np.argmax(detected)]) if detected.any() else None
     false_ticks = flagged & ~after
@@ -232,11 +239,14 @@ def format_table(ev: Evaluation, label: str = "estimate") -> str:
                      + ", ".join(parts))
     if ev.pitot_fault:
         f = ev.pitot_fault
-        if f["visible_from_s"] is None:
+        if f["visible_from_s"] is None and f["detected_at_s"] is not None:  # a known start, never 1 m/s off
+            lines.append(f"pitot fault never visible, detected at {f['detected_at_s']:.1f} s; airspeed RMSE from its "
+                         f"start {f['airspeed_rmse_during_fault_mps']:.3f} m/s; {f['false_alarms']} false alarm(s) before")
+        elif f["visible_from_s"] is None:
             lines.append(f"pitot: no fault visible; {f['false_alarms']} false alarm(s) ({f['false_alarm_ticks']} ticks)")
         else:
             det = "NOT detected" if f["detected_at_s"] is None else \
-                f"detected at {f['detected_at_s']:.1f} s ({f['delay_s']:.1f} s after)"
+                f"detected at {f['detected_at_s']:.1f} s ({_delay_words(f['delay_s'])})"
             lines.append(f"pitot fault visible from {f['visible_from_s']:.1f} s, {det}; airspeed RMSE from then "
                          f"{f['airspeed_rmse_during_fault_mps']:.3f} m/s (raw pitot "
                          f"{f['airspeed_rmse_raw_pitot_during_fault_mps']:.3f}); {f['false_alarms']} false alarm(s) before")
@@ -248,6 +258,12 @@ def format_table(ev: Evaluation, label: str = "estimate") -> str:
                      + (f" (effective truth u_r / healthy reading {c['gamma_effective_truth']:.4f})"
                         if "gamma_effective_truth" in c else ""))
     return "\n".join(lines)
+
+
+def _delay_words(delay: float | None) -> str:
+    if delay is None:
+        return "never visible"
+    return f"{delay:.1f} s after" if delay >= 0.0 else f"{-delay:.1f} s before it became visible"
 
 
 def airframe_reference(path: pathlib.Path) -> dict[str, float]:

@@ -48,6 +48,20 @@ K C_Lalpha is positive with a relative standard deviation below 25 %, and the wi
 at least 0.2 g (-f_z > 2 m/s^2); otherwise it keeps its last decision ("not checkable").
 While the pitot is declared faulty, the estimator runs without it, so the previous estimate's
 lift coefficients and alpha stay those learnt with a healthy pitot.
+
+A blocked pitot passes the lift check: it freezes near the airspeed of the moment, and the
+estimator's alpha takes up the difference until the airspeed has moved well away (on the
+realistic flights it never failed the check). What gives it away is that the reading stops
+moving with the air: :class:`FrozenCheck` compares, over the last ``pitot_frozen_window``
+seconds, the slow variation of the reading (its 1-s means' standard deviation, less the
+part its own white noise explains) with that of the specific force f_z (less the steady
+turn's load factor), which gusts and manoeuvres move whatever the pitot does. Where f_z
+moves (that slow standard deviation at least ``pitot_frozen_min_motion``) and the reading
+does not (the ratio below ``pitot_frozen_ratio`` for ``pitot_frozen_time`` seconds), the
+pitot is declared faulty ("frozen"); once the ratio is back above CLEAR_FACTOR (5) times that
+while f_z moves, for ``pitot_clear_time`` seconds, it is healthy again. In calm air nothing moves f_z
+and the check keeps its last decision: a frozen reading cannot be told from a steady
+airspeed there. It uses no estimate, so it runs from the first full window on.
 """
 from __future__ import annotations
 
@@ -63,11 +77,63 @@ MIN_LOAD = 2.0  # m/s^2: below this |f_z| the lift says little about the airspee
 SPREAD_DELAY = 30.0  # s: the threshold follows the statistic's spread of this long ago
 
 
+G = 9.81  # m/s^2
+# FrozenCheck clears where its ratio is this many times pitot_frozen_ratio: a frozen reading's
+# ratio is its white noise's sampling error, up to 0.09-0.15 at the 99th percentile on the
+# training flights (at 3 times, seed 20's blocked pitot was cleared once for 52 s), a healthy
+# one's 0.5 at the median
+CLEAR_FACTOR = 5.0
+
+
+def slow_std(x: np.ndarray, n_mean: int) -> float:
+    """The standard deviation of the n_mean-sample running means of ``x`` less the part white
+    noise explains (its variance from successive differences, divided by n_mean), floored at 0:
+    how much ``x`` moves slowly. The noise part cancels a white-noise series's to about
+    sqrt(2 / len(x)) of its variance."""
+    means = np.convolve(x, np.ones(n_mean) / n_mean, mode="valid")
+    noise = 0.5 * float(np.mean(np.diff(x) ** 2))
+    return math.sqrt(max(float(np.var(means, ddof=1)) - noise / n_mean, 0.0))
+
+
+class FrozenCheck:
+    """Does the pitot reading still move with the air (module docstring)? ``add`` per sample;
+    ``ratio`` (the reading's slow standard deviation over f_z's, m/s per m/s^2) and ``moving``
+    (f_z moves enough to judge) are recomputed once a second from a full window."""
+
+    def __init__(self, settings: Settings):
+        n = max(2, int(round(settings.pitot_frozen_window * settings.rate)))
+        self.n_mean = max(1, int(round(settings.rate)))
+        self.min_motion = settings.pitot_frozen_min_motion
+        self._pitot: collections.deque = collections.deque(maxlen=n)
+        self._fz: collections.deque = collections.deque(maxlen=n)  # f_z less the steady turn's load factor
+        self._since = 0  # samples since the last computation
+        self.ratio = math.nan
+        self.moving = False
+
+    def add(self, pitot: float, fz: float, roll: float, pitch: float) -> None:
+        """One sample (a missing reading is not added: the window bridges it)."""
+        if not (math.isfinite(pitot) and math.isfinite(fz)):
+            return
+        self._pitot.append(pitot)
+        self._fz.append(fz + G * math.cos(pitch) / max(math.cos(roll), 0.3))
+        self._since += 1
+        if len(self._pitot) == self._pitot.maxlen and self._since >= self.n_mean:
+            self._since = 0
+            fz_motion = slow_std(np.array(self._fz), self.n_mean)
+            self.moving = fz_motion >= self.min_motion
+            self.ratio = slow_std(np.array(self._pitot), self.n_mean) / max(fz_motion, 1e-9)
+
+
 class PitotMonitor:
     def __init__(self, settings: Settings):
         self.s = settings
-        self.fault = False
+        self.fault = False  # the pitot must not be used: no data, inconsistent with the lift, or frozen
         self.status = "ok"
+        self.frozen = False  # FrozenCheck's decision
+        self._frozen_check = FrozenCheck(settings) if settings.pitot_frozen_ratio > 0.0 else None
+        self._frozen_time = 0.0  # s frozen-looking (declaring) or moving again (clearing)
+        self._lift_fault = False  # the lift check's (and no data's) decision
+        self._lift_status = "ok"
         self.statistic = math.nan  # smoothed e minus its long-term mean, NaN while not checkable
         self._smooth = math.nan  # smoothed e
         self._mean = math.nan  # its long-term mean
@@ -84,6 +150,11 @@ class PitotMonitor:
         # the lift line was then learnt on a wrong airspeed, and the threshold is
         # cross_check_fault_factor times larger
         self.lift_suspect = False
+
+    @property
+    def frozen_ratio(self) -> float:
+        """FrozenCheck's ratio, (m/s) per (m/s^2); NaN while off or before its first full window."""
+        return math.nan if self._frozen_check is None else self._frozen_check.ratio
 
     @property
     def threshold(self) -> float:
@@ -111,22 +182,51 @@ class PitotMonitor:
         va_lift = math.sqrt(-fz / cl)
         return va_pitot / va_lift - 1.0
 
+    def _update_frozen(self, sample: Sample) -> None:
+        """FrozenCheck's decision, with its hold times (module docstring)."""
+        check, s = self._frozen_check, self.s
+        if check is None:
+            return
+        check.add(sample.pitot, sample.fz, sample.euler[0], sample.euler[1])
+        if not (check.moving and math.isfinite(check.ratio)):  # calm air: the decision stays
+            self._frozen_time = 0.0
+            return
+        if self.frozen:  # moving with the air again?
+            change, hold = check.ratio >= CLEAR_FACTOR * s.pitot_frozen_ratio, s.pitot_clear_time
+        else:
+            change, hold = check.ratio < s.pitot_frozen_ratio, s.pitot_frozen_time
+        self._frozen_time = self._frozen_time + s.dt if change else 0.0
+        if self._frozen_time >= hold - 1e-9:
+            self.frozen, self._frozen_time = not self.frozen, 0.0
+
     def update(self, sample: Sample, last: Estimate | None) -> bool:
         """True if the pitot reading of ``sample`` must not be used."""
+        was = self.fault
+        self._update_frozen(sample)
+        self._lift_fault = self._update_lift(sample, last)
+        self.fault = self._lift_fault or self.frozen
+        if self.frozen and not self._lift_fault:
+            self.status = f"frozen (no response to the air: {self.frozen_ratio:.3f} m/s per m/s^2)"
+        else:
+            self.status = self._lift_status
+        self.detections += self.fault and not was
+        return self.fault
+
+    def _update_lift(self, sample: Sample, last: Estimate | None) -> bool:
+        """The lift check's and no data's decision (module docstring)."""
         s, dt = self.s, self.s.dt
         self._fz.append(sample.fz)
         if not math.isfinite(sample.pitot):
-            self.detections += not self.fault
-            self.fault, self.status, self.statistic = True, "no data", math.nan
+            self._lift_fault, self._lift_status, self.statistic = True, "no data", math.nan
             self._over = self._under = 0.0
             return True
         e = self.consistency(sample, last)
         if not math.isfinite(e):
-            if self.status == "no data":  # data is back and cannot be checked: use it
-                self.fault, self.status = False, "ok"
+            if self._lift_status == "no data":  # data is back and cannot be checked: use it
+                self._lift_fault, self._lift_status = False, "ok"
             self.statistic = math.nan
             self._over = self._under = 0.0  # an unchecked sample breaks a run; the smoothing holds
-            return self.fault
+            return self._lift_fault
         a = dt / max(s.pitot_fault_tau, dt)
         self._smooth = e if not math.isfinite(self._smooth) else self._smooth + a * (e - self._smooth)
         if not math.isfinite(self._mean):
@@ -141,11 +241,10 @@ class PitotMonitor:
         self._spread2_past.append(self._spread2)
         self._over = self._over + dt if level > threshold else 0.0
         self._under = self._under + dt if level < 0.5 * threshold else 0.0
-        if not self.fault and self._over >= s.pitot_fault_time - 1e-9:
-            self.fault, self.status = True, f"inconsistent with the lift ({100 * self.statistic:+.0f} %)"
-            self.detections += 1
-        elif self.fault and self._under >= s.pitot_clear_time - 1e-9:
-            self.fault, self.status = False, "ok"
-        elif self.fault and self.status == "no data":
-            self.status = f"inconsistent with the lift ({100 * self.statistic:+.0f} %)"
-        return self.fault
+        if not self._lift_fault and self._over >= s.pitot_fault_time - 1e-9:
+            self._lift_fault, self._lift_status = True, f"inconsistent with the lift ({100 * self.statistic:+.0f} %)"
+        elif self._lift_fault and self._under >= s.pitot_clear_time - 1e-9:
+            self._lift_fault, self._lift_status = False, "ok"
+        elif self._lift_fault and self._lift_status == "no data":
+            self._lift_status = f"inconsistent with the lift ({100 * self.statistic:+.0f} %)"
+        return self._lift_fault

@@ -139,6 +139,18 @@ class Settings:
     # wind: RMS 0.053-0.058 against 0.026-0.036) it is not a false alarm. 0: a fixed threshold.
     pitot_fault_sigmas: float = 4.0
     pitot_clear_time: float = 10.0
+    # Frozen reading (pitot_monitor.FrozenCheck: a blocked pitot passes the lift check): over the
+    # last pitot_frozen_window s, the reading's slow standard deviation (1-s means, its white noise
+    # taken out) per unit of f_z's (less the steady turn's load factor), where f_z's is at least
+    # pitot_frozen_min_motion (m/s^2; calmer air cannot tell a frozen reading from a steady
+    # airspeed); below pitot_frozen_ratio ((m/s) / (m/s^2); 0: off) for pitot_frozen_time s is a
+    # fault, above 5 times it for pitot_clear_time s clears it. Chosen on training flights
+    # (realistic seeds 20-25 and three at W6 = 1, 2026-12-17): healthy ratios 0.08-0.28 at their
+    # 0.1 % quantile, blocked ones 0.000-0.015 at their median; with 0.03 for 3 s no false fault.
+    pitot_frozen_ratio: float = 0.03
+    pitot_frozen_window: float = 20.0
+    pitot_frozen_min_motion: float = 0.25
+    pitot_frozen_time: float = 3.0
     # IMU-to-airframe pitch offset, rad (samples.with_imu_pitch_offset): how far the IMU's x
     # axis points above the airframe's reference axis (a configured mounting angle; not
     # estimated: in the model it is the same as a constant alpha offset, which K*C_L0 absorbs).
@@ -177,7 +189,8 @@ class Settings:
             raise SettingsError("'wind_s_std_floor' must be in [0, 10) m/s")
         if any(not v >= 0.0 for v in self.attitude_std):
             raise SettingsError("'attitude_std' must be non-negative")
-        for name in ("beta_valid_std", "wind_valid_std", "pitot_fault_threshold", "pitot_fault_tau", "pitot_bias_tau", "pitot_clear_time"):
+        for name in ("beta_valid_std", "wind_valid_std", "pitot_fault_threshold", "pitot_fault_tau", "pitot_bias_tau",
+                     "pitot_clear_time", "pitot_frozen_window", "pitot_frozen_min_motion"):
             if not getattr(self, name) > 0.0:
                 raise SettingsError(f"'{name}' must be positive")
         if not (self.divergence_threshold >= 0.0 and self.divergence_time > 0.0):
@@ -192,6 +205,8 @@ class Settings:
             raise SettingsError("'gnss_velocity_latency' must be in [0, 1] s")
         if not (self.pitot_fault_time >= 0.0 and self.pitot_monitor_start >= 0.0 and self.pitot_fault_sigmas >= 0.0):
             raise SettingsError("'pitot_fault_time', 'pitot_monitor_start' and 'pitot_fault_sigmas' must be non-negative")
+        if not (self.pitot_frozen_ratio >= 0.0 and self.pitot_frozen_time >= 0.0):
+            raise SettingsError("'pitot_frozen_ratio' (0: off) and 'pitot_frozen_time' must be non-negative")
         if self.rti_iterations < 1:
             raise SettingsError("'rti_iterations' must be at least 1")
         if not self.sqp_tol > 0.0:

@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 from airdata_estimator.air_data import AirDataEstimator, output_uncertainty, wind_covariance
-from airdata_estimator.pitot_monitor import PitotMonitor
+from airdata_estimator.pitot_monitor import PitotMonitor, slow_std
 from airdata_estimator.samples import Estimate, Sample, SolverInfo, rotation_nb
 from airdata_estimator.settings import load_settings
 
@@ -118,6 +118,54 @@ def test_missing_reading_is_a_fault_at_once_and_the_monitor_waits_to_arm():
     assert m.update(_sample(61.0, pitot=math.nan), _estimate(61.0)) and m.status == "no data"
     assert _run(m, [0.5] * 1000, t0=62.0)[-1]  # armed at 120 s: still faulty, now inconsistent
     assert m.status.startswith("inconsistent")
+
+
+def test_slow_std_takes_white_noise_out():
+    rng = np.random.default_rng(11)
+    noise = rng.normal(0.0, 0.15, 200)
+    assert slow_std(noise, 10) < 0.04  # white noise alone: its sampling error only
+    t = 0.1 * np.arange(200)
+    wave = 0.5 * np.sin(2 * math.pi * t / 10.0)  # 0.35 m/s RMS, slow
+    assert slow_std(wave + noise, 10) == pytest.approx(0.5 / math.sqrt(2.0) * 0.98, rel=0.15)  # 1-s means: -2 %
+
+
+def _gusty(monitor, n, t0=0.0, frozen_at=None, noise=0.15, gust=1.0, seed=0):
+    """n 10 Hz samples in a slow 1 m/s airspeed gust (period 10 s, so f_z moves); the reading
+    follows it, or from sample ``frozen_at`` on stays at its value there (plus white noise)."""
+    rng = np.random.default_rng(seed)
+    flags, held = [], None
+    for i in range(n):
+        t = t0 + 0.1 * i
+        va = 18.0 + gust * math.sin(2 * math.pi * t / 10.0)
+        reading = va * math.cos(ALPHA) / GAMMA
+        if frozen_at is not None and i >= frozen_at:
+            held = reading if held is None else held
+            reading = held
+        flags.append(monitor.update(_sample(t, va=va, pitot=reading + rng.normal(0.0, noise)), _estimate(t)))
+    return np.array(flags)
+
+
+def test_a_frozen_reading_is_found_where_the_air_moves_and_cleared_when_it_moves_again():
+    """The lift check is not armed here (its 120 s): FrozenCheck alone. A reading that follows
+    the gust is healthy; one frozen at 40 s (it stays within 5 % of the airspeed: the lift check
+    would pass it) is declared faulty once the 20-s window holds mostly frozen samples, and
+    healthy again 10 s after the reading moves with the air again."""
+    m = PitotMonitor(load_settings("default"))
+    assert not _gusty(m, 400).any()
+    frozen = _gusty(m, 400, t0=40.0, frozen_at=0)
+    assert frozen[-1] and 10.0 < 0.1 * int(np.argmax(frozen)) < 25.0
+    assert m.status.startswith("frozen") and m.detections == 1
+    back = _gusty(m, 400, t0=80.0)
+    assert not back[-1] and m.detections == 1
+
+
+def test_a_steady_reading_in_calm_air_is_not_called_frozen():
+    """Without gusts or manoeuvres f_z does not move: nothing to judge a frozen reading by."""
+    m = PitotMonitor(load_settings("default"))
+    assert not _gusty(m, 1000, gust=0.0, frozen_at=300).any()
+    assert not _gusty(m, 400, gust=0.02, frozen_at=0, t0=100.0).any()  # 2 cm/s: f_z moves 0.01 m/s^2
+    off = PitotMonitor(load_settings("default", pitot_frozen_ratio=0.0))  # 0: the check is off
+    assert not _gusty(off, 800, frozen_at=100).any()
 
 
 def test_no_check_without_learnt_lift_or_load():

@@ -67,3 +67,40 @@ def test_beta_valid_on_no_tick_says_so_instead_of_a_verdict_on_nan():
     est["beta_valid"] = np.zeros(est["t"].size)
     text = format_table(evaluate(est, truth, skip_s=100.0))
     assert "beta_valid on 0 % of the ticks; no tick to score" in text and "nan" not in text
+
+
+def _blocked(detect_at=None, false_at=None):
+    """A pitot frozen at 150 s whose reading drifts 1 m/s off the healthy one only from 250 s
+    (the airspeed moving away), flagged from ``detect_at`` and for 2 s at ``false_at``."""
+    est, truth = _series()
+    t = truth["t"]
+    truth["true_pitot"] = 18.0 + np.where(t >= 250.0, 1.5, 0.0)
+    truth["pitot"] = np.full(t.size, 18.0)
+    flag = np.zeros(t.size)
+    if detect_at is not None:
+        flag[t >= detect_at] = 1.0
+    if false_at is not None:
+        flag[(t >= false_at) & (t < false_at + 2.0)] = 1.0
+    est["pitot_fault"] = flag
+    return est, truth
+
+
+def test_a_fault_found_before_it_shows_is_early_where_its_start_is_known():
+    est, truth = _blocked(detect_at=170.0, false_at=120.0)
+    f = evaluate(est, truth, fault_at=150.0).pitot_fault
+    assert f["visible_from_s"] == pytest.approx(250.6)  # the 1-s mean passes 1 m/s after 7 samples of 1.5
+    assert f["detected_at_s"] == pytest.approx(170.0) and f["delay_s"] == pytest.approx(-80.6)
+    assert f["false_alarms"] == 1 and f["false_alarm_ticks"] == 20  # the one at 120 s, before the start
+    assert "detected at 170.0 s (80.6 s before it became visible)" in format_table(evaluate(est, truth, fault_at=150.0))
+    # without the start, every alarm before the reading is 1 m/s off is false (the old scoring)
+    f = evaluate(est, truth).pitot_fault
+    assert f["detected_at_s"] == pytest.approx(250.6) and f["false_alarms"] == 2
+
+
+def test_a_fault_that_never_shows_but_is_found_says_so():
+    est, truth = _blocked(detect_at=170.0)
+    truth["true_pitot"] = np.full(truth["t"].size, 18.3)  # never 1 m/s off
+    ev = evaluate(est, truth, fault_at=150.0)
+    f = ev.pitot_fault
+    assert f["visible_from_s"] is None and f["detected_at_s"] == pytest.approx(170.0) and f["delay_s"] is None
+    assert "pitot fault never visible, detected at 170.0 s" in format_table(ev)
