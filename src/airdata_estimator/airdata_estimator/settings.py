@@ -147,6 +147,9 @@ class Settings:
     # fault, above 5 times it for pitot_clear_time s clears it. Chosen on training flights
     # (realistic seeds 20-25 and three at W6 = 1, 2026-12-17): healthy ratios 0.08-0.28 at their
     # 0.1 % quantile, blocked ones 0.000-0.015 at their median; with 0.03 for 3 s no false fault.
+    # The window sets how soon a blocked pitot is found (20.8-27.8 s after it froze on seven
+    # training flights; 15 s: 15.8-26.8 s; 10 s: 10.8-21.8 s but an 11-s false fault on seed 20;
+    # 20 s kept for the margin: 12 healthy flights, with ALFA and 10-12 m/s winds, are few).
     pitot_frozen_ratio: float = 0.03
     pitot_frozen_window: float = 20.0
     pitot_frozen_min_motion: float = 0.25
