@@ -21,7 +21,7 @@ the estimator never falls behind.
 solve times, about 3 ms of a 100 ms tick, it does not happen at 10 Hz. At 100 Hz of inputs,
 the simulator at 10x real time on 2 cores, it does: see README "Speed".)
 
-The executor (``executor``): rclpy's C++ EventsExecutor by default (``make_executor``), the
+The executor (``executor``): rclpy's C++ EventsExecutor by default (``EstimatorNode.make_executor``), the
 SingleThreadedExecutor on request or where this rclpy has none. The subscriptions use the
 sensor-data QoS (best effort) with a 50-deep queue.
 
@@ -210,8 +210,9 @@ class EstimatorNode(Node):
             self.executor_kind = "single"
         # the worker wakes the executor when it is free (_on_input runs there, where the inputs
         # are): through a guard condition, or a task for the events executor (which has no guard
-        # conditions; its task queue is thread-safe), set by make_executor
-        self._wake = self.create_guard_condition(self._on_input).trigger if self.executor_kind == "single" else None
+        # conditions; its task queue is thread-safe): set by make_executor (spun otherwise, e.g. by
+        # rclpy.spin(node), the next input or the timer runs what is pending)
+        self._wake = lambda: None
         self.counts = {"ticks": 0, "skipped": 0, "starved": 0, "failures": 0, "resets": 0, "non_finite": 0,
                        "input_driven": 0}
         self.latencies: collections.deque = collections.deque(maxlen=200)  # s, input in -> estimate out
@@ -561,26 +562,27 @@ class EstimatorNode(Node):
         arr.status.append(s)
         self.pub_diag.publish(arr)
 
+    def make_executor(self):
+        """The executor the ``executor`` parameter names, with this node added, and the worker's
+        way to wake it (``_wake``).
+
+        ``events`` (the default): rclpy's C++ EventsExecutor. With the SingleThreadedExecutor the
+        node's executor thread, which takes the input messages (six topics with /clock) and runs
+        the timers, used 70-100 % of a core at 100 Hz of inputs (the simulator at 10x real time
+        on 2 cores) and starved the worker; with the events executor 50-70 %. Skipped ticks in
+        four alternating 120 s runs: 13, 23, 0, 8 against 20, 7, 34, 20 (README "Speed")."""
+        if self.executor_kind == "events":
+            executor = EventsExecutor()
+            self._wake = lambda: executor.create_task(self._on_input)
+        else:
+            executor = SingleThreadedExecutor()
+            self._wake = self.create_guard_condition(self._on_input).trigger
+        executor.add_node(self)
+        return executor
+
     def destroy_node(self):
         self._worker.shutdown(wait=True)
         return super().destroy_node()
-
-
-def make_executor(node: EstimatorNode):
-    """The executor the ``executor`` parameter names, with the node added.
-
-    ``events`` (the default): rclpy's C++ EventsExecutor. With the SingleThreadedExecutor the
-    node's executor thread, which takes the input messages (six topics with /clock) and runs
-    the timers, used 70-100 % of a core at 100 Hz of inputs (the simulator at 10x real time
-    on 2 cores) and starved the worker; with the events executor 50-70 %. Skipped ticks in
-    four alternating 120 s runs: 13, 23, 0, 8 against 20, 7, 34, 20 (README "Speed")."""
-    if node.executor_kind == "events":
-        executor = EventsExecutor()
-        node._wake = lambda: executor.create_task(node._on_input)
-    else:
-        executor = SingleThreadedExecutor()
-    executor.add_node(node)
-    return executor
 
 
 def main(args=None) -> None:
@@ -594,7 +596,7 @@ def main(args=None) -> None:
     node, code = None, 0
     try:
         node = EstimatorNode()
-        executor = make_executor(node)
+        executor = node.make_executor()
         while rclpy.ok() and not stop.is_set():  # bounded waits: SIGINT shuts the context down even
             executor.spin_once(timeout_sec=0.5)  # when rclpy misses waking the wait set (CI, 2026-12-13)
     except (KeyboardInterrupt, ExternalShutdownException):
