@@ -169,7 +169,8 @@ def evaluate(est: dict[str, np.ndarray], truth: dict[str, np.ndarray], skip_s: f
         healthy = keep & (np.abs(tr["pitot"] - tr["true_pitot"]) < VISIBLE_MPS)
         if healthy.any():
             coefficients["gamma_effective_truth"] = float(np.median(ur[healthy] / tr["true_pitot"][healthy]))
-    pitot_fault = _pitot_fault_scores(t, est, tr, err, fault_at) if ("pitot_fault" in est and "true_pitot" in tr) else {}
+    scored = "pitot_fault" in est and "true_pitot" in tr
+    pitot_fault = _pitot_fault_scores(t, est, tr, err, fault_at) if scored else {}
     # wind error in body axes (Fig. 7)
     wind_err = np.column_stack([err["wind_n_mps"], err["wind_e_mps"], err["wind_d_mps"]])
     body_err = np.array([rotation_nb(r, p, y) @ e for r, p, y, e in zip(tr["roll"], tr["pitch"], tr["yaw"], wind_err)])
@@ -197,6 +198,7 @@ def _pitot_fault_scores(t, est, tr, err, fault_at: float | None = None) -> dict[
     return {"visible_from_s": t_visible, "detected_at_s": t_detect,
             "delay_s": None if t_detect is None or t_visible is None else t_detect - t_visible,
             "false_alarms": int(starts.size), "false_alarm_ticks": int(false_ticks.sum()),
+            "rmse_from_s": start,
             "airspeed_rmse_during_fault_mps": _rmse(err["airspeed_mps"][after]) if after.any() else None,
             "airspeed_rmse_raw_pitot_during_fault_mps": _rmse((tr["pitot"] - tr["true_airspeed"])[after]) if after.any()
             else None}
@@ -239,16 +241,18 @@ def format_table(ev: Evaluation, label: str = "estimate") -> str:
                      + ", ".join(parts))
     if ev.pitot_fault:
         f = ev.pitot_fault
+        rmse = f["airspeed_rmse_during_fault_mps"]
         if f["visible_from_s"] is None and f["detected_at_s"] is not None:  # a known start, never 1 m/s off
-            lines.append(f"pitot fault never visible, detected at {f['detected_at_s']:.1f} s; airspeed RMSE from its "
-                         f"start {f['airspeed_rmse_during_fault_mps']:.3f} m/s; {f['false_alarms']} false alarm(s) before")
+            lines.append(f"pitot fault never visible, detected at {f['detected_at_s']:.1f} s; airspeed RMSE from "
+                         f"{f['rmse_from_s']:.1f} s {rmse:.3f} m/s; {f['false_alarms']} false alarm(s) before")
         elif f["visible_from_s"] is None:
-            lines.append(f"pitot: no fault visible; {f['false_alarms']} false alarm(s) ({f['false_alarm_ticks']} ticks)")
+            lines.append(f"pitot: no fault visible; {f['false_alarms']} false alarm(s) "
+                         f"({f['false_alarm_ticks']} ticks)")
         else:
             det = "NOT detected" if f["detected_at_s"] is None else \
                 f"detected at {f['detected_at_s']:.1f} s ({_delay_words(f['delay_s'])})"
-            lines.append(f"pitot fault visible from {f['visible_from_s']:.1f} s, {det}; airspeed RMSE from then "
-                         f"{f['airspeed_rmse_during_fault_mps']:.3f} m/s (raw pitot "
+            lines.append(f"pitot fault visible from {f['visible_from_s']:.1f} s, {det}; airspeed RMSE from "
+                         f"{f['rmse_from_s']:.1f} s {rmse:.3f} m/s (raw pitot "
                          f"{f['airspeed_rmse_raw_pitot_during_fault_mps']:.3f}); {f['false_alarms']} false alarm(s) before")
     c = ev.coefficients
     if "kclalpha_reference" in c:

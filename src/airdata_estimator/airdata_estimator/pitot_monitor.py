@@ -58,10 +58,10 @@ part its own white noise explains) with that of the specific force f_z (less the
 turn's load factor), which gusts and manoeuvres move whatever the pitot does. Where f_z
 moves (that slow standard deviation at least ``pitot_frozen_min_motion``) and the reading
 does not (the ratio below ``pitot_frozen_ratio`` for ``pitot_frozen_time`` seconds), the
-pitot is declared faulty ("frozen"); once the ratio is back above CLEAR_FACTOR (5) times that
-while f_z moves, for ``pitot_clear_time`` seconds, it is healthy again. In calm air nothing moves f_z
-and the check keeps its last decision: a frozen reading cannot be told from a steady
-airspeed there. It uses no estimate, so it runs from the first full window on.
+pitot is declared faulty ("frozen"); once the ratio is back above CLEAR_FACTOR (5) times
+that while f_z moves, for ``pitot_clear_time`` seconds, it is healthy again. In calm air
+nothing moves f_z and the check keeps its last decision: a frozen reading cannot be told
+from a steady airspeed there. It uses no estimate, so it runs from the first full window on.
 """
 from __future__ import annotations
 
@@ -75,8 +75,6 @@ from .settings import Settings
 
 MIN_LOAD = 2.0  # m/s^2: below this |f_z| the lift says little about the airspeed
 SPREAD_DELAY = 30.0  # s: the threshold follows the statistic's spread of this long ago
-
-
 G = 9.81  # m/s^2
 # FrozenCheck clears where its ratio is this many times pitot_frozen_ratio: a frozen reading's
 # ratio is its white noise's sampling error, up to 0.09-0.15 at the 99th percentile on the
