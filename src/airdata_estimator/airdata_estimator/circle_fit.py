@@ -29,7 +29,7 @@ import math
 
 import numpy as np
 
-from .samples import Sample, rotation_nb
+from .samples import Sample, heading_range, rotation_nb
 
 MIN_SHARE = 0.9  # share of the span's ticks that must hold a healthy reading
 
@@ -64,8 +64,7 @@ class CircleFit:
         """The fit over the buffered span, or None where it is not a full circle."""
         if len(self._buf) < MIN_SHARE * self._n:
             return None
-        yaw = np.unwrap([b[4] for b in self._buf])
-        if yaw.max() - yaw.min() < 2.0 * math.pi:
+        if heading_range([b[4] for b in self._buf]) < 2.0 * math.pi:
             return None
         R = np.array([b[1] for b in self._buf])  # (m, 3, 3) NED -> body
         r = np.array([b[3] for b in self._buf])

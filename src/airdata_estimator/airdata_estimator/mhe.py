@@ -21,7 +21,6 @@ from __future__ import annotations
 
 import collections
 import functools
-import math
 import time
 
 import casadi as ca
@@ -30,8 +29,8 @@ import numpy as np
 from . import codegen, model
 from .buffered import BufferedCall
 from .mhe_nlp import make_window_nlp, parameters
-from .samples import (Estimate, Sample, SolverInfo, fz_gate, input_vector, make_estimate, measurement_vector,
-                      model_sample, rotation_nb)
+from .samples import (Estimate, Sample, SolverInfo, fz_gate, heading_range, input_vector, make_estimate,
+                      measurement_vector, model_sample, rotation_nb)
 from .settings import Settings
 from .ukf import unscented_update
 
@@ -71,16 +70,6 @@ def _ukf_map(s: Settings) -> BufferedCall:
         else:
             f = compiled
     return BufferedCall(f)
-
-
-def heading_range(yaw) -> float:
-    """max - min of the headings ``yaw`` (rad) unwrapped (each step taken the short way round),
-    rad: np.unwrap's, in plain floats (a twentieth of its time on a window's 21 values)."""
-    turned = low = high = 0.0
-    for a, b in zip(yaw, yaw[1:]):
-        turned += (b - a + math.pi) % (2.0 * math.pi) - math.pi
-        low, high = min(low, turned), max(high, turned)
-    return high - low
 
 
 class MHE:

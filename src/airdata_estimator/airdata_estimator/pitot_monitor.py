@@ -186,7 +186,7 @@ class PitotMonitor:
         if check is None:
             return
         check.add(sample.pitot, sample.fz, sample.euler[0], sample.euler[1])
-        if not (check.moving and math.isfinite(check.ratio)):  # calm air: the decision stays
+        if not check.moving:  # calm air (or no full window yet): the decision stays
             self._frozen_time = 0.0
             return
         if self.frozen:  # moving with the air again?

@@ -38,6 +38,16 @@ def rotation_nb(roll: float, pitch: float, yaw: float) -> np.ndarray:
     ])
 
 
+def heading_range(yaw) -> float:
+    """max - min of the headings ``yaw`` (rad) unwrapped (each step taken the short way round),
+    rad: np.unwrap's, in plain floats (a twentieth of its time on an MHE window's 21 values)."""
+    turned = low = high = 0.0
+    for a, b in zip(yaw, yaw[1:]):
+        turned += (b - a + math.pi) % (2.0 * math.pi) - math.pi
+        low, high = min(low, turned), max(high, turned)
+    return high - low
+
+
 def fz_gate(s, residual: float) -> float:
     """Settings.fz_huber_k: the factor on a sample's f_z variance. A residual r = f_z - h_fz
     (predicted from the newest estimate when the sample enters the window) beyond k sigma

@@ -1,10 +1,10 @@
-"""Parts of mhe.py that need no NLP (the estimator itself is tested on simulated flights, test/)."""
+"""What the MHE computes besides its NLP (the estimator itself is tested on simulated flights, test/)."""
 import math
 
 import numpy as np
 import pytest
 
-from airdata_estimator.mhe import heading_range
+from airdata_estimator.samples import heading_range
 
 
 def test_heading_range_is_that_of_the_unwrapped_headings():
