@@ -25,7 +25,7 @@ import pathlib
 
 import numpy as np
 
-from .samples import Sample
+from .samples import Sample, wrap_angle
 
 REQUIRED = ("t", "fx", "fy", "fz", "p", "q", "r", "vn", "ve", "vd", "roll", "pitch", "yaw", "pitot", "h")
 
@@ -135,7 +135,7 @@ def read_flight_log(path: pathlib.Path | str, rate: float = 10.0, max_gap: float
         for name, v in cols.items():
             series = np.unwrap(v) if name == "yaw" else v
             interp = np.interp(grid, t, series)
-            values[name] = (interp + math.pi) % (2 * math.pi) - math.pi if name == "yaw" else interp
+            values[name] = wrap_angle(interp) if name == "yaw" else interp
         values["t"] = grid
     samples = [
         Sample(float(values["t"][i]), float(values["fz"][i]), float(values["q"][i]),

@@ -20,7 +20,7 @@ import math
 
 import numpy as np
 
-from .samples import Sample
+from .samples import Sample, wrap_angle
 
 R_ENU_NED = np.array([[0.0, 1.0, 0.0], [1.0, 0.0, 0.0], [0.0, 0.0, -1.0]])  # its own inverse
 R_FLU_FRD = np.diag([1.0, -1.0, -1.0])  # its own inverse
@@ -67,10 +67,6 @@ def quaternion_enu_flu_to_euler_ned_frd(x: float, y: float, z: float, w: float) 
 def airspeed_from_differential_pressure(dp: float, rho: float) -> float:
     """Pitot reading u_r^m (m/s) from the differential pressure (Pa): sqrt(2 dp / rho), signed."""
     return math.copysign(math.sqrt(2.0 * abs(dp) / rho), dp)
-
-
-def _wrap(a):
-    return (a + math.pi) % (2.0 * math.pi) - math.pi
 
 
 @dataclasses.dataclass
@@ -137,10 +133,10 @@ class InputBuffer:
             f = (t - t0) / (t1 - t0)
             d = v1 - v0
             for k in self.angles:
-                d[k] = _wrap(d[k])
+                d[k] = wrap_angle(d[k])
             out = v0 + f * d
             for k in self.angles:
-                out[k] = _wrap(out[k])
+                out[k] = wrap_angle(out[k])
             return out
         return v0.copy() if t - t0 <= self.max_age else None
 

@@ -38,12 +38,17 @@ def rotation_nb(roll: float, pitch: float, yaw: float) -> np.ndarray:
     ])
 
 
+def wrap_angle(a):
+    """An angle (rad; a float or an array) brought into [-pi, pi)."""
+    return (a + math.pi) % (2.0 * math.pi) - math.pi
+
+
 def heading_range(yaw) -> float:
     """max - min of the headings ``yaw`` (rad) unwrapped (each step taken the short way round),
     rad: np.unwrap's, in plain floats (a twentieth of its time on an MHE window's 21 values)."""
     turned = low = high = 0.0
     for a, b in zip(yaw, yaw[1:]):
-        turned += (b - a + math.pi) % (2.0 * math.pi) - math.pi
+        turned += wrap_angle(b - a)
         low, high = min(low, turned), max(high, turned)
     return high - low
 

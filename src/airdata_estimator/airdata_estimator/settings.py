@@ -160,9 +160,14 @@ class Settings:
     imu_pitch_offset: float = 0.0
     max_iter: int = 100  # NLP iterations per tick (ipopt, fast)
     tol: float = 1e-8  # IPOPT's tolerance (ipopt)
-    # fast: the SQP's primal and dual KKT tolerances (inf-norms; CasADi sqpmethod's defaults).
-    # 1e-6 and 1e-4 both give the ipopt RMSEs to 4 digits on the paper flight (5.0 / 3.7 steps).
-    sqp_tol: float = 1e-6
+    # fast: the SQP's primal and dual KKT tolerances (inf-norms, absolute: the cost is in units
+    # of its weights, so its gradient is large, 1e6 per (m/s)^2 with the paper's). 1e-4 (was
+    # CasADi's default 1e-6 until 2026-12-18): outputs within 4e-8 m/s / 1e-8 rad of 1e-6's on
+    # the paper flight at L = 10, 20, 100, 5e-7 m/s on a realistic one (`real`), 8e-6 rad
+    # (alpha) on ALFA, i.e. the same minimiser to 4+ orders below the outputs' standard
+    # deviations, in 3.5 steps a tick instead of 4.6 (ALFA 4.7 instead of 6.6) and 15-25 %
+    # less time. 1e-3 moved ALFA's alpha 5e-5 rad (1 % of its standard deviation): not taken.
+    sqp_tol: float = 1e-4
     # fast, rti: run the NLP's functions as compiled C (codegen.py: the machine's C compiler,
     # cached on disk; the first build of a window size takes a few seconds). Without a
     # compiler the interpreted functions are used (a warning says so): the same results.
