@@ -18,7 +18,7 @@ minimiser; they differ in the variables and in the solver:
   path to the minimiser, never the minimiser. Both are CasADi's sqpmethod from the shifted
   previous solution with each QP solved by HPIPM (Riccati-based interior point, Frison &
   Diehl 2020): ``fast`` iterates to convergence (KKT tolerances ``sqp_tol``: the same
-  minimiser as ``ipopt``, about 5 steps per tick); ``rti`` takes ``rti_iterations`` steps
+  minimiser as ``ipopt``, 3.5-4 steps per tick); ``rti`` takes ``rti_iterations`` steps
   per tick (1: the real-time iteration of Diehl et al. 2005, here with sqpmethod's line
   search kept). With ``codegen`` (the default) the NLP's functions run as compiled C
   (codegen.py; the same results, 3-6x faster per call).

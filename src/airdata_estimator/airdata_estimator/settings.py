@@ -165,7 +165,7 @@ class Settings:
     # CasADi's default 1e-6 until 2026-12-18): outputs within 4e-8 m/s / 1e-8 rad of 1e-6's on
     # the paper flight at L = 10, 20, 100, 5e-7 m/s on a realistic one (`real`), 8e-6 rad
     # (alpha) on ALFA, i.e. the same minimiser to 4+ orders below the outputs' standard
-    # deviations, in 3.5 steps a tick instead of 4.6 (ALFA 4.7 instead of 6.6) and 15-25 %
+    # deviations, in 3.5 steps a tick instead of 4.6 (ALFA 4.7 instead of 6.6) and 10-25 %
     # less time. 1e-3 moved ALFA's alpha 5e-5 rad (1 % of its standard deviation): not taken.
     sqp_tol: float = 1e-4
     # fast, rti: run the NLP's functions as compiled C (codegen.py: the machine's C compiler,
