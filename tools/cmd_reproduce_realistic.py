@@ -111,11 +111,12 @@ def _earns_its_place(r: dict, key: str) -> bool:
 def _run(job):
     kind, seed, duration, fault, config, skip, wind = job
     from airdata_estimator.settings import load_settings
+    from uav_sim.sensors import parse_fault
 
     with tempfile.TemporaryDirectory() as tmp:
         flight = pathlib.Path(tmp) / "flight.csv"
         simulate_flight(flight, seed, duration, fault, wind)
-        fault_at = None if fault is None else float(fault.split("@")[1])
+        fault_at = None if fault is None else parse_fault(fault).t
         scores = estimate_and_score(flight, load_settings(config), skip, fault_at)
     return {"kind": kind, "seed": seed, "fault": fault, **scores}
 

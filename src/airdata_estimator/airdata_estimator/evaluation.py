@@ -264,9 +264,7 @@ def format_table(ev: Evaluation, label: str = "estimate") -> str:
     return "\n".join(lines)
 
 
-def _delay_words(delay: float | None) -> str:
-    if delay is None:
-        return "never visible"
+def _delay_words(delay: float) -> str:
     return f"{delay:.1f} s after" if delay >= 0.0 else f"{-delay:.1f} s before it became visible"
 
 
