@@ -1,7 +1,8 @@
 """Aerodynamic and propulsive forces and moments (Beard & McLain ch. 4; seed eq. 47-52).
 
-All in body FRD. Every function takes scalars or NumPy arrays of samples alike (the
-simulator calls them per step, the discrepancy workflow once for a whole flight).
+All in body FRD. Every function takes scalars, NumPy arrays of samples or CasADi SX symbols
+alike (the simulator's RK4 step is built once from them as a CasADi function, dynamics.py;
+the discrepancy workflow calls them once for a whole flight): no branch on a value.
 The seed's nonlinear lift and drag (eq. 47-51) act in the stability
 frame and are rotated into the body by alpha (eq. 52); the lateral force and the moments
 are linear in the stability derivatives. Gravity is added by :func:`forces_and_moments`
@@ -13,9 +14,9 @@ import dataclasses
 import math
 
 import numpy as np
-from scipy.special import expit
-
 from .airframe import Airframe
+
+MIN_AIRSPEED = 1e-300  # m/s: the divisor of beta's v_r / Va in still air
 
 
 @dataclasses.dataclass(frozen=True)
@@ -41,11 +42,11 @@ class Airflow:
 
 
 def airflow_from_relative(ur: float, vr: float, wr: float) -> Airflow:
-    """Seed eq. 2-4: Va = |v_r|, alpha = atan(w_r / u_r), beta = asin(v_r / Va)."""
+    """Seed eq. 2-4: Va = |v_r|, alpha = atan(w_r / u_r), beta = asin(v_r / Va) (0 in still air:
+    there v_r = 0 too, and 0 / MIN_AIRSPEED = 0)."""
     Va = np.sqrt(ur * ur + vr * vr + wr * wr)
     alpha = np.arctan2(wr, ur)
-    beta = np.arcsin(np.divide(vr, Va, out=np.zeros_like(Va * 1.0), where=Va > 0.0)) if np.ndim(Va) else (
-        math.asin(vr / Va) if Va > 0.0 else 0.0)
+    beta = np.arcsin(vr / np.fmax(Va, MIN_AIRSPEED))
     return Airflow(Va, alpha, beta, ur, vr, wr)
 
 
@@ -54,9 +55,9 @@ def blending(alpha: float, M: float, alpha0: float) -> float:
 
     With A = e^{-M(alpha - alpha0)} and B = e^{M(alpha + alpha0)}, eq. 47 is
     (1 + A + B) / ((1 + A)(1 + B)) = 1 - A B / ((1 + A)(1 + B)) = 1 - s(ln A) s(ln B),
-    s the logistic function; this form never overflows.
+    s the logistic function, s(y) = (1 + tanh(y / 2)) / 2; this form never overflows.
     """
-    return 1.0 - expit(-M * (alpha - alpha0)) * expit(M * (alpha + alpha0))
+    return 1.0 - 0.25 * (1.0 + np.tanh(-0.5 * M * (alpha - alpha0))) * (1.0 + np.tanh(0.5 * M * (alpha + alpha0)))
 
 
 def lift_coefficient(af: Airframe, alpha: float) -> float:

@@ -18,7 +18,7 @@ import numpy as np
 from .aerodynamics import Deflections
 from .airframe import Airframe
 from .autopilot import Autopilot, Command, Tuning, mix_controls, saturate
-from .dynamics import InertiaTerms, airflow_of_state, derivatives, gravity_direction, rk4_step
+from .dynamics import RK4, InertiaTerms, airflow_of_state, derivatives, gravity_direction
 from .rotations import R_nb, quaternion_to_euler
 from .scenarios import Scenario
 from .sensors import Fault, Reading, SensorConfig, Sensors
@@ -78,6 +78,7 @@ class Simulator:
         self.scenario = scenario
         self.config = config
         self.inertia = InertiaTerms.of(airframe)
+        self._rk4 = RK4(airframe, self.inertia, config.dt)
         self.airspeed_command = airframe.trim_airspeed
         self.trim = compute_trim(airframe, self.airspeed_command, 0.0)
         self.autopilot = Autopilot(airframe, self.trim, config.tuning)
@@ -148,7 +149,7 @@ class Simulator:
             if extra:
                 d = self.deflections
                 self.deflections = mix_controls(self.af, Deflections(saturate(d.elevator + extra, self.af.controls.max_elevator), d.aileron, d.rudder, d.throttle))
-            self.x = rk4_step(self.x, cfg.dt, self.deflections, wind, self.af, self.inertia)
+            self.x = self._rk4(self.x, self.deflections, wind)
             self.t = round(self.t + cfg.dt, 9)
             self._record_velocity()
             flow = airflow_of_state(self.x, self.wind)
