@@ -158,7 +158,7 @@ def test_bench_quick_writes_the_rows(tmp_path):
     assert result.returncode == 0, result.stderr
     rows = json.loads(out.read_text())
     assert [(r["mode"], r["window"]) for r in rows] == [("ipopt", 20), ("fast", 20), ("rti", 20), ("rti2", 20),
-                                                      ("do-mpc", 20), ("ekf", None), ("node", 20)]
+                                                      ("rti-adaptive", 20), ("do-mpc", 20), ("ekf", None), ("node", 20)]
     keys = ("median_ms", "p90_ms", "p99_ms", "max_ms", "rmse_alpha_aero_deg", "rmse_beta_deg", "rmse_airspeed_mps")
     for r in rows:
         assert all(math.isfinite(r[k]) and r[k] >= 0.0 for k in keys), r

@@ -91,7 +91,8 @@ def test_paper_scenario_regression(paper_start):
 def solver_runs():
     samples = Simulator(load_airframe("x8"), get_scenario("paper"), SimConfig(seed=0)).run(60.0)
     solvers = {"ipopt": {"solver": "ipopt"}, "fast": {"solver": "fast"},
-               "rti": {"solver": "rti", "rti_iterations": 1}, "rti2": {"solver": "rti", "rti_iterations": 2}}
+               "rti": {"solver": "rti", "rti_iterations": 1}, "rti2": {"solver": "rti", "rti_iterations": 2},
+               "rti-adaptive": {"solver": "rti", "rti_iterations": 1, "rti_extra_step_sigma": 0.03}}
     return {name: run_estimator(make_estimator("mhe", load_settings("default", **changes)), samples)
             for name, changes in solvers.items()}
 
@@ -127,3 +128,18 @@ def test_two_gauss_newton_steps_reach_the_converged_solution(solver_runs):
     gap1 = {k: np.max(np.abs(rti[k][valid] - ref[k][valid])) for k in ("alpha_aero", "airspeed", "beta")}
     assert gap2["alpha_aero"] < np.radians(0.25) and gap2["airspeed"] < 0.005 and gap2["beta"] < np.radians(0.1), gap2
     assert all(gap2[k] < gap1[k] / 3.0 for k in gap2), (gap1, gap2)
+
+
+def test_an_extra_step_where_the_parameters_move_tracks_better_than_one(solver_runs):
+    """rti_extra_step_sigma (settings.py): one step, and a second on the ticks where the first
+    moved a parameter by more than 0.03 of its standard deviation. Measured over these 60 s,
+    its RMS gap to ipopt is 2.2-3.7x smaller than one step's (alpha_aero 0.0015 against
+    0.0048 rad, airspeed 0.0007 against 0.0027 m/s, beta 0.0007 against 0.0015 rad): at
+    least 1.5x must hold (a second step that never runs, or one that goes astray, fails)."""
+    ref, rti, adaptive = solver_runs["ipopt"], solver_runs["rti"], solver_runs["rti-adaptive"]
+    valid = ref["t"] >= 2.0
+    for key in ("alpha_aero", "airspeed", "beta"):
+        assert np.all(np.isfinite(adaptive[key][valid])), key
+        gap = np.sqrt(np.mean((adaptive[key][valid] - ref[key][valid]) ** 2))
+        gap1 = np.sqrt(np.mean((rti[key][valid] - ref[key][valid]) ** 2))
+        assert gap < gap1 / 1.5, (key, gap, gap1)

@@ -15,7 +15,9 @@ The paper's figure (0.0520 s per MHE iteration at L = 20, 2.5 GHz Core i7, MATLA
 slow machine.
 
 Modes: ``ipopt``, ``fast``, ``rti`` (mhe_nlp.py says what each is), ``rti2`` (``rti`` with
-two Gauss-Newton steps per tick, ``rti_iterations: 2``: the shipped configs' solver) and
+two Gauss-Newton steps per tick, ``rti_iterations: 2``: the shipped configs' solver),
+``rti-adaptive`` (one step, and a second on the ticks where the first moved a parameter by
+more than 0.03 of its standard deviation: ``rti_extra_step_sigma``, settings.py) and
 ``ekf`` (no window: one row), and ``node``: the estimator node live on the simulator's
 topics (``bench_node.py``): its end-to-end latency at 1x real time (10 Hz inputs) and at 10x
 (100 Hz), skipped ticks, and the RMSE of its live estimates (the latency rows reuse the
@@ -32,10 +34,11 @@ import platform
 import sys
 import time
 
-MODES = ("ipopt", "fast", "rti", "rti2", "do-mpc", "ekf", "node")
+MODES = ("ipopt", "fast", "rti", "rti2", "rti-adaptive", "do-mpc", "ekf", "node")
 # mode -> settings changes on the default config; rti2: two Gauss-Newton SQP steps per tick
 SOLVER_OF = {"ipopt": {"solver": "ipopt"}, "fast": {"solver": "fast"}, "rti": {"solver": "rti", "rti_iterations": 1},
-             "rti2": {"solver": "rti", "rti_iterations": 2}}
+             "rti2": {"solver": "rti", "rti_iterations": 2},
+             "rti-adaptive": {"solver": "rti", "rti_iterations": 1, "rti_extra_step_sigma": 0.03}}
 PAPER_MS = 52.0  # seed section V: 0.0520 s per MHE iteration at L = 20
 
 
@@ -216,7 +219,14 @@ def goals(rows: list[dict]) -> list[str]:
             ok_a, worst = within(r)
             line += f"; worst RMSE change vs ipopt {100 * worst:+.1f}% (goal <= +5%: {'MET' if ok_a else 'MISSED'})"
         lines.append(line)
-    for mode in ("ipopt", "fast", "rti", "rti2", "do-mpc"):
+    r = by.get(("rti-adaptive", 20))
+    if r is not None:  # not the issue's rti (one step every tick): beside it, no verdict
+        line = (f"rti-adaptive at L = 20 (not one step every tick: {r['iterations_mean']:.2f} a tick on average): "
+                f"solve median {r['median_ms']:.2f} ms, p90 {r['p90_ms']:.2f} ms")
+        if ref:
+            line += f"; worst RMSE change vs ipopt {100 * within(r)[1]:+.1f}%"
+        lines.append(line)
+    for mode in ("ipopt", "fast", "rti", "rti2", "rti-adaptive", "do-mpc"):
         small, large = by.get((mode, 10)), by.get((mode, 100))
         if small and large:
             ratio = large["median_ms"] / small["median_ms"]

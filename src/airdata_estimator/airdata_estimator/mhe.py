@@ -158,6 +158,21 @@ class MHE:
         self._turb_mean += a * (now - self._turb_mean)
         self._ur_mean += a * (float(u_tilde[3]) - self._ur_mean)
 
+    def _extra_step(self, w0: np.ndarray, w: np.ndarray, cost: float, par: np.ndarray):
+        """Settings.rti_extra_step_sigma: one SQP step more from ``w`` where the tick's steps
+        moved a parameter by more than that many standard deviations; -> (w, iterations, cost),
+        or None to keep ``w``. A step that more than doubles the cost is a failed one and
+        dropped (seen once in 3000 ticks, seed 2 of rti_extra_step_sigma's flights: the cost
+        went from 45 to 4e15 and the estimate diverged; a fresh solver call takes a failed
+        line search's step)."""
+        moved = np.abs(self.nlp.first(w)[1] - self.nlp.first(w0)[1])
+        if not np.max(moved / np.sqrt(np.diag(self.P_hat)[NX:])) > self.s.rti_extra_step_sigma:
+            return None
+        w2, ok, _, iterations, cost2 = self.nlp.solve(w, par)
+        if not (ok and cost2 <= 2.0 * cost):
+            return None
+        return w2, iterations, cost2
+
     def step(self, sample: Sample) -> Estimate:
         sample, has_pitot = model_sample(sample, self.s, *self._last)
         wu = np.array(self.s.W[3:], float)
@@ -188,6 +203,11 @@ class MHE:
         w0 = self.nlp.initial_guess(self.x_hat, self.p_hat) if self._prev_w is None else self.nlp.shift(self._prev_w)
         t0 = time.perf_counter()
         w_opt, ok, status, iterations, cost = self.nlp.solve(w0, par)
+        if ok and self.s.solver == "rti" and self.s.rti_extra_step_sigma > 0.0:
+            extra = self._extra_step(w0, w_opt, cost, par)
+            if extra is not None:
+                w_opt, extra_iterations, cost = extra
+                iterations += extra_iterations
         elapsed = time.perf_counter() - t0
         if not ok:
             self.failures += 1

@@ -34,7 +34,13 @@ these did not help: the exact Hessian of the f_z rows (drift 2x larger), the tur
 noise as a residual of (x_j, x_{j+1}) instead of a constrained variable (unchanged, and
 ``fast`` slower), the newest stage's variables warm-started at their converged values
 (larger), HPIPM tolerances 1e-10 (unchanged). A second step shrinks the remainder about 100x
-(``rti_iterations: 2``, the shipped configs).
+(``rti_iterations: 2``, the shipped configs). Where the loss sits, measured 2026-12-18 (same
+flight): one step per tick, but the next arrival cost taken from that window's converged
+solution (``fast`` on the same data, an experiment), gives ``fast``'s RMSEs to 1e-4; with
+the converged p alone and the one-step x_0, the same; with the converged x_0 alone, one
+step's. So all of it is p at the window start, which the arrival cost then holds; the
+newest estimate itself is close after one step. Hence ``rti_extra_step_sigma``
+(settings.py, the bench's ``rti-adaptive``): a second step only where the first moved p.
 
 The input noise is also a variable at the newest sample (where eq. 25 sums it over the
 intervals only), so that every measurement is predicted from a corrected input.

@@ -175,6 +175,17 @@ class Settings:
     # Gauss-Newton SQP steps per tick of ``rti`` (1: real-time iteration as Diehl et al.; more
     # steps move it toward the converged solution of ``fast``, each costs one QP).
     rti_iterations: int = 1
+    # rti: one step more on the ticks where the first rti_iterations moved a parameter by more
+    # than this many of its standard deviations (the arrival covariance's; 0: never). All of
+    # one-step rti's loss against ipopt is in p at the window start, which the arrival cost
+    # carries on (mhe_nlp.py), and that remainder is large where p moves. Measured 2026-12-18
+    # (paper scenario, L = 20, 300 s, `default`), share of ticks with a second step and worst
+    # RMSE change against `fast`: 8 m/s from 300 deg, W6 8 (seed 2; one step: +17-19 % on
+    # airspeed and beta): 0.03 59 % and +0.1 %, 0.05 40 % and +1 %; 4 m/s from 200 (seed 1;
+    # one step already within 1 %): 0.03 56 %, +0.4 %; the bench flight (seed 0): 0.03 48 %
+    # and +2.6 %, 0.05 22 % and +5.7 %. The bench's `rti-adaptive` is 0.03, chosen with the
+    # bench flight in view (0.05 misses its 5 %).
+    rti_extra_step_sigma: float = 0.0
 
     def __post_init__(self) -> None:
         lengths = {"x0": 3, "p0": 6, "P0": 9, "Q": 9, "R_normal": 2, "R_maneuver": 2, "W": 7,
@@ -217,6 +228,8 @@ class Settings:
             raise SettingsError("'pitot_frozen_ratio' (0: off) and 'pitot_frozen_time' must be non-negative")
         if self.rti_iterations < 1:
             raise SettingsError("'rti_iterations' must be at least 1")
+        if not self.rti_extra_step_sigma >= 0.0:
+            raise SettingsError("'rti_extra_step_sigma' must be non-negative")
         if not self.sqp_tol > 0.0:
             raise SettingsError("'sqp_tol' must be positive")
         if self.window < 1 or self.collocation_degree < 1:

@@ -64,6 +64,7 @@ def test_real_preset_and_the_new_settings_are_checked():
                                 ("gnss_velocity_latency", 2.0, "'gnss_velocity_latency' must be in"),
                                 ("turbulence_mean_tau", -1.0, "'turbulence_mean_tau' must be non-negative"),
                                 ("rti_iterations", 0, "'rti_iterations' must be at least 1"),
+                                ("rti_extra_step_sigma", -0.1, "'rti_extra_step_sigma' must be non-negative"),
                                 ("sqp_tol", 0.0, "'sqp_tol' must be positive")]:
         with pytest.raises(SettingsError, match=message):
             load_settings("default", **{key: value})
