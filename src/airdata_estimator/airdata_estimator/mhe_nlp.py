@@ -37,10 +37,11 @@ noise as a residual of (x_j, x_{j+1}) instead of a constrained variable (unchang
 (``rti_iterations: 2``, the shipped configs). Where the loss sits, measured 2026-12-18 (same
 flight): one step per tick, but the next arrival cost taken from that window's converged
 solution (``fast`` on the same data, an experiment), gives ``fast``'s RMSEs to 1e-4; with
-the converged p alone and the one-step x_0, the same; with the converged x_0 alone, one
-step's. So all of it is p at the window start, which the arrival cost then holds; the
-newest estimate itself is close after one step. Hence ``rti_extra_step_sigma``
-(settings.py, the bench's ``rti-adaptive``): a second step only where the first moved p.
+the converged p alone and the one-step x_0, within 0.3 % on beta and airspeed (alpha_aero
+2.6 % lower); with the converged x_0 alone, one step's. So all of it is p at the window
+start, which the arrival cost then holds; the newest estimate itself is close after one
+step. Hence ``rti_extra_step_sigma`` (settings.py, the bench's ``rti-adaptive``): a second
+step only where the first moved p.
 
 The input noise is also a variable at the newest sample (where eq. 25 sums it over the
 intervals only), so that every measurement is predicted from a corrected input.
