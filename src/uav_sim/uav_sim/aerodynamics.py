@@ -14,6 +14,7 @@ import dataclasses
 import math
 
 import numpy as np
+
 from .airframe import Airframe
 
 MIN_AIRSPEED = 1e-300  # m/s: the divisor of beta's v_r / Va in still air
