@@ -143,3 +143,28 @@ def test_an_extra_step_where_the_parameters_move_tracks_better_than_one(solver_r
         gap = np.sqrt(np.mean((adaptive[key][valid] - ref[key][valid]) ** 2))
         gap1 = np.sqrt(np.mean((rti[key][valid] - ref[key][valid]) ** 2))
         assert gap < gap1 / 1.5, (key, gap, gap1)
+
+
+def test_the_pitot_jacobian_removes_the_scale_bias_in_turbulence():
+    """A free gamma in W6 = 6 m/s turbulence with the paper's near-perfect sensors and a pitot
+    reading 1/1.15 low: without the pitot's log-Jacobian (mhe_nlp._pitot_jacobian) the least
+    squares of eq. 25 put it 6.4 % low on this flight (seed 41, measured 2026-12-18; 7.2 % on
+    seed 42), with it (kappa 0.8, the formula's value for `default`'s noise: (0.0047 + 0.001) /
+    (0.0047 + 0.001 + 1.32 x 0.001)) 0.7 % (seed 42: 0.1 %). Bounds: within 2 % with it, and
+    without it at least 4 % low, so that the term is what does it."""
+    import dataclasses
+
+    from uav_sim.sensors import sensor_config
+
+    sensors = dataclasses.replace(sensor_config("paper"), pitot_scale=1.15)
+    samples = Simulator(load_airframe("x8"), get_scenario("paper"),
+                        SimConfig(wind=WindConfig(6.0, 90.0, 6.0), seed=41, sensors=sensors)).run(300.0)
+    base = load_settings("default")
+    free = {"P0": base.P0[:8] + (1e-2,), "Q": base.Q[:8] + (1e-10,),  # gamma free and bounded, as in `real`
+            "p_min": base.p_min[:5] + (0.5,)}
+    gamma = {}
+    for kappa in (0.0, 0.8):
+        cols = run_estimator(make_estimator("mhe", base.replace(**free, gamma_jacobian_weight=kappa)), samples)
+        gamma[kappa] = float(np.median(cols["gamma"][cols["t"] >= 150.0]))
+    assert abs(gamma[0.8] / 1.15 - 1.0) <= 0.02
+    assert gamma[0.0] / 1.15 - 1.0 <= -0.04

@@ -4,8 +4,9 @@ The real-sensor preset (``--config real``) was chosen on realistic flights with 
 and 20-24 (real.yaml). This command flies the reported seeds (default 3-7; the flights of
 ``reproduce-realistic``), estimates each with the preset and with every variant of
 ``VARIANTS`` (each knob of the preset's tuning moved down and up, one at a time, by a factor
-4 for variances and weights, 100 for the process noise Q, and the zero-mean turbulence time
-constant to 30 and 120 s: the neighbourhood a user tuning by hand would try), and compares,
+4 for variances and weights, 100 for the process noise Q, the zero-mean turbulence time
+constant to 30 and 120 s, the pitot's log-Jacobian weight halved and doubled: the neighbourhood
+a user tuning by hand would try), and compares,
 per seed and per
 metric (alpha_aero, airspeed, RMSE after ``--skip`` s):
 
@@ -73,6 +74,8 @@ VARIANTS = {
     "wind_Q/100": _scaled("Q", (3, 4, 5), 0.01), "wind_Q*100": _scaled("Q", (3, 4, 5), 100.0),
     "gamma_Q/100": _scaled("Q", (8,), 0.01), "gamma_Q*100": _scaled("Q", (8,), 100.0),
     "mean_tau 30": _set(turbulence_mean_tau=30.0), "mean_tau 120": _set(turbulence_mean_tau=120.0),
+    "gamma_jac/2": lambda s: {"gamma_jacobian_weight": s.gamma_jacobian_weight / 2.0},
+    "gamma_jac*2": lambda s: {"gamma_jacobian_weight": min(1.0, s.gamma_jacobian_weight * 2.0)},
 }
 
 

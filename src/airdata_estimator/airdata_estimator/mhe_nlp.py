@@ -45,6 +45,10 @@ step only where the first moved p.
 
 The input noise is also a variable at the newest sample (where eq. 25 sums it over the
 intervals only), so that every measurement is predicted from a corrected input.
+
+Both costs may carry one term eq. 25 does not: the pitot's log-Jacobian (``_pitot_jacobian``,
+``Settings.gamma_jacobian_weight``, on in ``real``), without which a free gamma is biased low
+in turbulence.
 """
 from __future__ import annotations
 
@@ -100,6 +104,33 @@ def _least_squares(P, X, PS, EU, EV, W_process):
     e0 = ca.vertcat(X[0] - P["x_hat"], PS[0] - P["p_hat"])
     arrival = P["c"] * ca.mtimes([e0.T, P["P_inv"], e0])
     return arrival, ca.vertcat(*res), ca.vertcat(*weights)
+
+
+def _pitot_jacobian(P, PS, s: Settings):
+    """-2 kappa log(gamma) for each pitot sample of the window but the first (``Settings.
+    gamma_jacobian_weight`` = kappa; 0: the paper's cost): the log-density term that eq. 25's
+    least squares leaves out when the pitot is an input while the turbulence moves it.
+
+    Why: with the reading an input, the body-x gust the window implies is v^b_x - gamma u_r^m
+    - (R v_s)_x; its increments scale with gamma where the pitot carries the gust (the reading
+    is u_r / gamma, and u_r moves with every gust while the GNSS velocity barely does), so the
+    Gauss-Markov prior on those increments prefers a smaller gamma: the estimate is biased low
+    (with the paper's sensors and gamma free in W6 = 6 m/s turbulence, 5-12 % low: docs/
+    realistic-sensors-notes.md). Read as a measurement, the reading's density has the factor
+    1 / gamma of the change of variables from the gust, -2 log(gamma) per sample in this
+    cost's units (-2 log p), where the pitot dominates the gust's one-step uncertainty; with
+    noisy sensors, to first order (the gust's variance given its neighbours, q / 2, against the
+    sensors'), the fraction kappa = (q / 2 + R_ub) / (q / 2 + R_ub + gamma^2 W_ur) of it
+    (q: the turbulence's increment variance per sample, R_ub the GNSS u^b variance, W_ur the
+    pitot's input-noise variance): 1 for perfect sensors, 0.16 for ``real``'s values at cruise
+    (0.0047, 0.0064, 1.27 x 0.045). A sample without a reading (input-noise variance
+    NO_INFORMATION) has none: the weight per sample is W_ur times its inverse input-noise
+    variance (1 for a reading, W_ur / 1e6 without), so a dropout does not pull gamma up."""
+    kappa = s.gamma_jacobian_weight
+    if kappa <= 0.0:
+        return ca.DM(0.0)
+    L = P["U"].shape[1] - 1
+    return sum(-2.0 * kappa * s.W[6] * P["Wu_inv"][3, j] * ca.log(PS[j][5]) for j in range(1, L + 1))
 
 
 class _Layout:
@@ -233,7 +264,7 @@ class CollocationNLP(_WindowNLP):
             TH.append(lay.take(f"th{j}", NX * d))
             EV.append(lay.take(f"ev{j}", NX))
         arrival, res, wres = _least_squares(P, X, [p] * (L + 1), EU, EV, np.array(s.W[:3]))
-        J = arrival + ca.sum1(wres * res ** 2)
+        J = arrival + ca.sum1(wres * res ** 2) + _pitot_jacobian(P, [p] * (L + 1), s)
         g = []
         for j in range(L):
             u = model.corrected_input(P["U"][:, j], EU[j])
@@ -294,9 +325,12 @@ class EliminatedNLP(_WindowNLP):
                   PS[j + 1] - PS[j]]
         g.append(EU[L] - eun)
         w = lay.vector()
-        nlp = {"x": w, "p": par, "f": arrival + ca.sum1(wr * r ** 2), "g": ca.vertcat(*g)}
+        jac = _pitot_jacobian(P, PS, s)
+        nlp = {"x": w, "p": par, "f": arrival + ca.sum1(wr * r ** 2) + jac, "g": ca.vertcat(*g)}
         Jr = ca.jacobian(r, w)
-        H = 2.0 * ca.mtimes(Jr.T, ca.mtimes(ca.diag(wr), Jr)) + ca.hessian(arrival, w)[0]
+        # + the exact Hessian of the arrival term and of the pitot's log-Jacobian (2 kappa / gamma^2
+        # per sample: convex)
+        H = 2.0 * ca.mtimes(Jr.T, ca.mtimes(ca.diag(wr), Jr)) + ca.hessian(arrival, w)[0] + ca.hessian(jac, w)[0]
         lam_f, lam_g = ca.SX.sym("lam_f"), ca.SX.sym("lam_g", nlp["g"].shape[0])
         hess = ca.Function("nlp_hess_l", [w, par, lam_f, lam_g], [lam_f * H],
                            ["x", "p", "lam_f", "lam_g"], ["hess_gamma_x_x"])

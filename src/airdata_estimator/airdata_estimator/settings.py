@@ -82,6 +82,10 @@ class Settings:
     # the turbulence estimate along body x is moved into gamma with this time constant.
     # 0: off (the paper's estimator).
     turbulence_mean_tau: float = 0.0
+    # The pitot's log-Jacobian (ours; mhe_nlp._pitot_jacobian), kappa in [0, 1]: -2 kappa log(gamma)
+    # per pitot sample in the window's cost, the term eq. 25 leaves out with the reading an input;
+    # without it a free gamma is biased low in turbulence. 0: off (the paper's cost).
+    gamma_jacobian_weight: float = 0.0
     # Outputs (air_data.py). The stall angle of the stall margin, rad: the default is the X8's
     # stall blending angle alpha0 = 0.267 rad (pyfly, ../shared/notes/x8-parameters.md).
     stall_alpha: float = 0.267
@@ -218,6 +222,11 @@ class Settings:
             raise SettingsError("'fz_huber_k' must be non-negative (0: off)")
         if not self.turbulence_mean_tau >= 0.0:
             raise SettingsError("'turbulence_mean_tau' must be non-negative (0: off)")
+        if not 0.0 <= self.gamma_jacobian_weight <= 1.0:
+            raise SettingsError("'gamma_jacobian_weight' must be in [0, 1] (0: off)")
+        if self.gamma_jacobian_weight > 0.0 and not self.p_min[5] > 0.0:
+            raise SettingsError("'gamma_jacobian_weight' needs a positive lower bound on gamma (p_min[5]): "
+                                "its term is -2 kappa log(gamma)")
         if not abs(self.imu_pitch_offset) <= 0.35:
             raise SettingsError("'imu_pitch_offset' must be within +-0.35 rad (20 deg)")
         if not 0.0 <= self.gnss_velocity_latency <= 1.0:

@@ -28,3 +28,30 @@ def test_wrap_angle_keeps_the_direction_in_minus_pi_to_pi():
     np.testing.assert_allclose(np.cos(w), np.cos(a), atol=1e-12)
     np.testing.assert_allclose(np.sin(w), np.sin(a), atol=1e-12)
     assert wrap_angle(math.pi) == pytest.approx(-math.pi) and wrap_angle(0.25) == pytest.approx(0.25)
+
+
+@pytest.mark.parametrize("kappa", [0.0, 0.15, 1.0])
+def test_the_pitot_jacobian_is_minus_two_kappa_log_gamma_per_pitot_sample(kappa):
+    """mhe_nlp._pitot_jacobian (Settings.gamma_jacobian_weight): -2 kappa log(gamma) for each of
+    samples 1..L that has a reading; a sample without one (input-noise variance NO_INFORMATION)
+    adds W_ur / 1e6 of it, so a pitot dropout does not pull gamma up."""
+    import casadi as ca
+
+    from airdata_estimator.mhe import NO_INFORMATION
+    from airdata_estimator.mhe_nlp import _parameters, _pitot_jacobian
+    from airdata_estimator.settings import load_settings
+
+    s = load_settings("real", gamma_jacobian_weight=kappa)
+    L = 4
+    P, par = _parameters(L)
+    gamma = ca.SX.sym("gamma", L + 1)
+    PS = [ca.vertcat(ca.SX.zeros(5), gamma[j]) for j in range(L + 1)]
+    f = ca.Function("pitot_jacobian", [par, gamma], [ca.SX(_pitot_jacobian(P, PS, s))])
+    values = {name: np.zeros(sym.shape) for name, sym in P.items()}
+    wu_inv = np.tile(1.0 / np.array(s.W[3:])[:, None], (1, L + 1))
+    wu_inv[3, 2] = 1.0 / NO_INFORMATION  # sample 2 without a reading
+    values["Wu_inv"] = wu_inv
+    vec = np.concatenate([np.ravel(values[name], order="F") for name in P])
+    g = np.full(L + 1, 1.13)
+    expected = -2.0 * kappa * (L - 1 + s.W[6] / NO_INFORMATION) * math.log(1.13)
+    assert float(f(vec, g)) == pytest.approx(expected, rel=1e-12, abs=1e-15)

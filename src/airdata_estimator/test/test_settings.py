@@ -53,16 +53,19 @@ def test_known_pitch_rate_lift_moves_to_the_measurement():
 
 def test_real_preset_and_the_new_settings_are_checked():
     s = load_settings("real")
-    assert s.gnss_velocity_latency == 0.1 and s.turbulence_mean_tau == 60.0
+    assert s.gnss_velocity_latency == 0.1 and s.turbulence_mean_tau == 0.0 and s.gamma_jacobian_weight == 0.15
     assert s.P0[8] == 1e-2 and s.W[6] == 0.045 and s.attitude_std == pytest.approx((0.0087, 0.0349))
     assert s.solver == "rti" and s.rti_iterations == 2
     d = load_settings("default")
     assert d.turbulence_mean_tau == 0.0 and d.gnss_velocity_latency == 0.0  # off unless configured
+    assert d.gamma_jacobian_weight == 0.0
     for key, value, message in [("attitude_std", (0.1,), "'attitude_std' must have 2 values"),
                                 ("attitude_std", (-0.1, 0.0), "'attitude_std' must be non-negative"),
                                 ("pitot_fault_threshold", 0.0, "'pitot_fault_threshold' must be positive"),
                                 ("gnss_velocity_latency", 2.0, "'gnss_velocity_latency' must be in"),
                                 ("turbulence_mean_tau", -1.0, "'turbulence_mean_tau' must be non-negative"),
+                                ("gamma_jacobian_weight", 1.5, r"'gamma_jacobian_weight' must be in \[0, 1\]"),
+                                ("gamma_jacobian_weight", 0.5, r"needs a positive lower bound on gamma"),
                                 ("rti_iterations", 0, "'rti_iterations' must be at least 1"),
                                 ("rti_extra_step_sigma", -0.1, "'rti_extra_step_sigma' must be non-negative"),
                                 ("sqp_tol", 0.0, "'sqp_tol' must be positive")]:

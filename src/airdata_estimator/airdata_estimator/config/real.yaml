@@ -20,10 +20,11 @@
 #    i.e. gamma known; a real pitot reads 10-20 % off);
 #  - gnss_velocity_latency 0.1 s (the receiver's): without it the 0.1 s lag of the vertical
 #    velocity halves K*C_Lalpha (0.27 instead of 0.49-0.55 on seed 1);
-#  - turbulence_mean_tau 60 s (mhe.py): turbulence has zero mean; without this, in W6 = 6 m/s
+#  - turbulence_mean_tau 60 s (mhe.py) until 2026-12-18, then the pitot's log-Jacobian instead
+#    (gamma_jacobian_weight, below): turbulence has zero mean; without either, in W6 = 6 m/s
 #    turbulence gamma stalled 2-4 % low (1.10 of 1.128; airspeed 0.4-0.6 m/s off) with the
-#    body-x gust estimate carrying the difference; with it gamma 1.125-1.128, airspeed
-#    0.22-0.25 m/s on seeds 1-2 (30 s: no better). Moving a mean vertical gust into K*C_L0
+#    body-x gust estimate carrying the difference; with the mean correction gamma 1.125-1.128,
+#    airspeed 0.22-0.25 m/s on seeds 1-2 (30 s: no better). Moving a mean vertical gust into K*C_L0
 #    the same way helped alpha_aero on seeds 1-2 (1.25 -> 1.01 deg on seed 1) but made it
 #    worse on seeds 3-7 (0.645 against 0.552 deg mean), so it is not done: that one choice
 #    saw the reported seeds;
@@ -64,7 +65,21 @@ arrival_mean: predicted
 turbulence_w6: auto
 turbulence_w6_min: 1.0
 gnss_velocity_latency: 0.1
-turbulence_mean_tau: 60.0
+# The pitot's log-Jacobian (settings.py, mhe_nlp._pitot_jacobian), 2026-12-18, in place of
+# turbulence_mean_tau (60 s until then, now 0): eq. 25's least squares with the reading an
+# input biases a free gamma low in turbulence (the implied gust's increments scale with gamma);
+# kappa = (q/2 + R_ub) / (q/2 + R_ub + gamma^2 W_ur) = 0.16 with this file's values at cruise
+# (q 0.0095 (m/s)^2 per 0.1 s at 100 m in W6 6, R_ub 0.0064, W_ur 0.045, gamma 1.13). On the
+# training flights (seeds 20-29, 700 s, after 100 s), without the zero-mean correction: kappa
+# 0.1 / 0.15 / 0.2 airspeed 0.227 / 0.215 / 0.235 m/s mean, gamma mean 1.121 / 1.127 / 1.133
+# (effective 1.128), against the preset's 0.303 m/s and 1.121; with the correction kept too,
+# 0.1: 0.281, 0.25: 0.306, 0.5: 0.484 (gamma too high). Then on 20 flights nothing was chosen
+# on (seeds 10-19, 600 s; 30-39, 700 s): 0.15 gave 0.227 / 0.197 m/s against the preset's
+# 0.320 / 0.333, better on 19 of 20; alpha_aero 0.571 / 0.387 against 0.580 / 0.396 deg; the
+# steady wind north 0.309 against 0.306, east 0.368 against 0.347 m/s; airspeed 2-sigma
+# coverage 0.98. 0.15 is the training flights' best and the formula's value.
+gamma_jacobian_weight: 0.15
+turbulence_mean_tau: 0.0
 fz_huber_k: 3.0
 attitude_std: [0.0087, 0.0349]   # rad: 0.5 deg roll/pitch, 2 deg yaw (AHRS errors; air_data.py)
 # The pitot scale's error the covariance does not see (settings.py): chosen on the training
