@@ -87,6 +87,8 @@ attitude_std: [0.0087, 0.0349]   # rad: 0.5 deg roll/pitch, 2 deg yaw (AHRS erro
 # whose mean 2-sigma airspeed coverage reaches 90 %: 0.92 (per flight 0.62-1.00; without it
 # 0.67). The airspeed error there is mostly slow (gamma 0.1-2.5 % under its effective value:
 # 0.4-0.5 m/s of a 0.43-0.55 m/s RMSE on the worst two), the fast part (0.13 m/s) was covered.
+# (Since 2026-12-18's log-Jacobian the airspeed error is smaller and this floor conservative:
+# 2-sigma coverage 0.99-1.00 on seeds 3-7; not re-chosen.)
 gamma_std_floor: 0.015
 # The lift line's offset the covariance does not see (settings.py), rad: on the same training
 # flights (seeds 20-29, 700 s, after 100 s) alpha_aero's error has a per-flight mean of
