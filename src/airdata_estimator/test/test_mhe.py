@@ -38,7 +38,7 @@ def test_the_pitot_jacobian_is_minus_two_kappa_log_gamma_per_pitot_sample(kappa)
     import casadi as ca
 
     from airdata_estimator.mhe import NO_INFORMATION
-    from airdata_estimator.mhe_nlp import _parameters, _pitot_jacobian
+    from airdata_estimator.mhe_nlp import _parameters, _pitot_jacobian, parameters
     from airdata_estimator.settings import load_settings
 
     s = load_settings("real", gamma_jacobian_weight=kappa)
@@ -47,11 +47,11 @@ def test_the_pitot_jacobian_is_minus_two_kappa_log_gamma_per_pitot_sample(kappa)
     gamma = ca.SX.sym("gamma", L + 1)
     PS = [ca.vertcat(ca.SX.zeros(5), gamma[j]) for j in range(L + 1)]
     f = ca.Function("pitot_jacobian", [par, gamma], [ca.SX(_pitot_jacobian(P, PS, s))])
-    values = {name: np.zeros(sym.shape) for name, sym in P.items()}
     wu_inv = np.tile(1.0 / np.array(s.W[3:])[:, None], (1, L + 1))
     wu_inv[3, 2] = 1.0 / NO_INFORMATION  # sample 2 without a reading
-    values["Wu_inv"] = wu_inv
-    vec = np.concatenate([np.ravel(values[name], order="F") for name in P])
+    zeros = np.zeros
+    vec = parameters(zeros(P["U"].shape), zeros(P["Z"].shape), zeros(3), zeros(6), zeros(P["P_inv"].shape),
+                     zeros(P["R_inv"].shape), wu_inv, 0.0, 0.0)
     g = np.full(L + 1, 1.13)
     expected = -2.0 * kappa * (L - 1 + s.W[6] / NO_INFORMATION) * math.log(1.13)
     assert float(f(vec, g)) == pytest.approx(expected, rel=1e-12, abs=1e-15)
