@@ -14,7 +14,13 @@ both airspeeds together (the pitot and the wing feel the same air), so e stays n
 gusts; a blocked, icing or leaking pitot moves only Va_pitot. The test statistic is e
 smoothed over ``pitot_fault_tau`` seconds minus its own long-term mean (first order over
 ``pitot_bias_tau`` seconds, updated while the pitot is healthy): a lift model that is a few
-per cent off on average is not a fault, a change is. The pitot is declared faulty when the
+per cent off on average is not a fault, a change is. The mean starts as the running mean of
+the checked samples (weight 1/n over the first ``pitot_bias_tau`` seconds of them, then
+first order), held within +-``pitot_fault_threshold`` while it does: a lift line up to that
+far off when the monitor arms is the model's offset, a pitot farther off is a fault from
+the start. (Before 2026-12-18 the mean started at 0 and reached the offset over
+``pitot_bias_tau``: a lift line 16 % off at arming was a fault at once, for 13.5 s from 123 s
+on the healthy realistic training flight seed 28.) The pitot is declared faulty when the
 statistic's magnitude stays above ``pitot_fault_threshold`` for ``pitot_fault_time``
 seconds, and healthy again when it stays below half the threshold for ``pitot_clear_time``
 seconds. The threshold is the larger of ``pitot_fault_threshold`` and ``pitot_fault_sigmas``
@@ -135,6 +141,7 @@ class PitotMonitor:
         self.statistic = math.nan  # smoothed e minus its long-term mean, NaN while not checkable
         self._smooth = math.nan  # smoothed e
         self._mean = math.nan  # its long-term mean
+        self._n_mean = 0  # healthy checked samples in it
         self._fz: collections.deque = collections.deque(maxlen=max(1, int(round(settings.rate))))
         self._over = 0.0  # s with |e| above the threshold
         self._under = 0.0  # s with |e| below half of it
@@ -227,10 +234,14 @@ class PitotMonitor:
             return self._lift_fault
         a = dt / max(s.pitot_fault_tau, dt)
         self._smooth = e if not math.isfinite(self._smooth) else self._smooth + a * (e - self._smooth)
-        if not math.isfinite(self._mean):
-            self._mean = 0.0
-        elif not self.fault:
-            self._mean += dt / max(s.pitot_bias_tau, dt) * (e - self._mean)
+        if not self.fault:  # the long-term mean: a running mean first, then first order (docstring)
+            self._n_mean += 1
+            start = self._n_mean * dt < s.pitot_bias_tau
+            m = 0.0 if not math.isfinite(self._mean) else self._mean
+            m += (e - m) * (1.0 / self._n_mean if start else dt / max(s.pitot_bias_tau, dt))
+            self._mean = float(np.clip(m, -s.pitot_fault_threshold, s.pitot_fault_threshold)) if start else m
+        elif not math.isfinite(self._mean):
+            self._mean = 0.0  # armed while faulty (no data before): judged against no offset
         self.statistic = self._smooth - self._mean
         level = abs(self.statistic)
         threshold = self.threshold

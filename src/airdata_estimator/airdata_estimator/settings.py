@@ -127,7 +127,8 @@ class Settings:
     # is the accuracy the realistic-sensors issue asks of the horizontal wind.
     wind_valid_std: float = 0.5
     # Pitot monitor (pitot_monitor.py): e = Va_pitot / Va_lift - 1 smoothed over tau (s), minus its
-    # long-term mean (over bias_tau, s): above the threshold for fault_time (s) declares a fault,
+    # long-term mean (over bias_tau, s; the running mean of the checks until it has bias_tau s of
+    # them, held within +-threshold): above the threshold for fault_time (s) declares a fault,
     # below half of it for clear_time (s) clears it.
     # The monitor arms pitot_monitor_start (s) after the first valid estimate: the lift
     # coefficients it checks against must have been learnt first (their covariance alone is

@@ -36,7 +36,8 @@ def _run(monitor, factors, t0=0.0):
 
 
 def test_consistent_pitot_is_never_faulty_and_a_low_one_is_found_and_cleared():
-    # no long-term mean (bias_tau huge) and threshold 0.1, so that the times are analytic
+    # bias_tau huge (the long-term mean is then the running mean of every sample judged
+    # healthy) and threshold 0.1, so that the times are analytic
     s = load_settings("default", pitot_monitor_start=0.0, pitot_bias_tau=1e9, pitot_fault_threshold=0.1)
     m = PitotMonitor(s)
     healthy = _run(m, [1.0] * 600)
@@ -47,9 +48,12 @@ def test_consistent_pitot_is_never_faulty_and_a_low_one_is_found_and_cleared():
     assert low[-1] and 0.1 * first == pytest.approx(2.0 * math.log(2.0) + 1.0, abs=0.25)
     assert m.status.startswith("inconsistent with the lift (-1")  # the smoothed e when declared
     back = _run(m, [1.0] * 200, t0=70.0)
-    # |e| below 0.05 after 2 ln 4 = 2.8 s (27 ticks of the discrete filter, factor 0.95), then
-    # 10 s of consistency (100 ticks, the first of them included) clear it
-    n_below = math.ceil(math.log(0.25) / math.log(0.95)) - 1
+    # the long-term mean holds the low readings up to the detection's tick: -0.2 n / (600 + n);
+    # |e - mean| falls below 0.05 after 24 ticks of the discrete filter (factor 0.95; 27 with no
+    # mean, 2 ln 4 = 2.8 s), then 10 s of consistency (100 ticks, the first included) clear it
+    n_low = first + 1
+    mean = -0.2 * n_low / (600 + n_low)
+    n_below = math.ceil(math.log((0.05 - mean) / 0.2) / math.log(0.95)) - 1
     assert back[0] and not back[-1] and int(np.argmin(back)) == pytest.approx(n_below + 99, abs=1)
     assert m.detections == 1
 
@@ -62,6 +66,29 @@ def test_a_steady_bias_is_learnt_a_change_is_a_fault():
     assert abs(m.statistic) < 0.01
     drop = _run(m, [0.85] * 100, t0=300.0)
     assert drop[-1] and m.detections == 1
+
+
+def test_a_lift_line_off_when_the_monitor_arms_is_its_offset_a_pitot_far_off_is_a_fault():
+    """The long-term mean starts as the running mean of the checked samples, held within the
+    threshold (0.15) while it does: a pitot/lift ratio 14 % or 18 % off from the first checked
+    sample on (a lift line that far off when the monitor arms: healthy realistic flights had
+    +16 % at 123 s, seed 28, and -18 %) is no fault, and a 25 % drop after it is one; a pitot
+    40 % off from the start is a fault (0.40 - 0.15 beyond the threshold), as is one off by
+    18 % against a mean that starts at 0 (what the monitor did before: pitot_bias_tau 60 s)."""
+    for factor in (1.14, 0.82):
+        m = PitotMonitor(load_settings("default", pitot_monitor_start=0.0))
+        assert not _run(m, [factor] * 1200).any()
+        # the mean: the offset at once up to 0.15, the rest (0.03 of the 18 %) over the first
+        # order's 60 s that follow the running mean's 60 s: e^-1 of it left at 120 s
+        excess = max(0.0, abs(factor - 1.0) - 0.15)
+        assert abs(m.statistic) == pytest.approx(excess * math.exp(-1.0), abs=2e-3)
+        assert _run(m, [factor * 0.75] * 100, t0=120.0)[-1] and m.detections == 1
+    far = PitotMonitor(load_settings("default", pitot_monitor_start=0.0))
+    assert _run(far, [0.6] * 100)[-1] and far.statistic == pytest.approx(-0.4 + 0.15, abs=0.01)
+    # the same flight judged against a mean that starts at 0 and follows over 60 s
+    old = PitotMonitor(load_settings("default", pitot_monitor_start=0.0))
+    old._n_mean = 10 ** 9  # past the running-mean start: first order from the first sample on
+    assert _run(old, [0.82] * 100).any()
 
 
 def test_an_unchecked_sample_does_not_restart_the_smoothing_from_one_raw_reading():
@@ -398,20 +425,22 @@ def test_divergence_resets_to_the_prior_and_says_so(name):
 def test_a_suspect_lift_line_needs_a_larger_inconsistency():
     """cross_check_fault_factor 2 while lift_suspect: the fixed threshold 0.1 becomes 0.2, so a
     pitot 15 % low is not a fault and 25 % low is; with factor 1 the 15 % is found as before;
-    the spread-based threshold is not scaled."""
+    the spread-based threshold is not scaled. (bias_tau huge: the long-term mean is the running
+    mean of all healthy samples, and 600 s of healthy flight first keep it within 0.005 of 0
+    through the 20 s at 15 % low.)"""
     s = load_settings("default", pitot_monitor_start=0.0, pitot_bias_tau=1e9, pitot_fault_threshold=0.1,
                       cross_check_fault_factor=2.0)
     m = PitotMonitor(s)
-    _run(m, [1.0] * 100)
+    _run(m, [1.0] * 6000)
     m.lift_suspect = True
     assert m.threshold == pytest.approx(0.2)
-    assert not _run(m, [0.85] * 200, t0=10.0).any()
-    assert _run(m, [0.75] * 100, t0=30.0)[-1]
+    assert not _run(m, [0.85] * 200, t0=600.0).any()
+    assert _run(m, [0.75] * 100, t0=620.0)[-1]
     plain = PitotMonitor(load_settings("default", pitot_monitor_start=0.0, pitot_bias_tau=1e9,
                                        pitot_fault_threshold=0.1, cross_check_fault_factor=1.0))
-    _run(plain, [1.0] * 100)
+    _run(plain, [1.0] * 6000)
     plain.lift_suspect = True  # no effect with the factor 1
-    assert _run(plain, [0.85] * 200, t0=10.0)[-1]
+    assert _run(plain, [0.85] * 200, t0=600.0)[-1]
     # the spread-based threshold (4 x RMS 0.1 = 0.4) is the check's own noise: not scaled
     m._spread2_past[0] = 0.01  # the delayed mean square the threshold reads
     assert m.threshold == pytest.approx(0.4)
