@@ -140,7 +140,7 @@ class PitotMonitor:
         self._lift_status = "ok"
         self.statistic = math.nan  # smoothed e minus its long-term mean, NaN while not checkable
         self._smooth = math.nan  # smoothed e
-        self._mean = math.nan  # its long-term mean
+        self._mean = 0.0  # its long-term mean (0 until a healthy sample is checked)
         self._n_mean = 0  # healthy checked samples in it
         self._fz: collections.deque = collections.deque(maxlen=max(1, int(round(settings.rate))))
         self._over = 0.0  # s with |e| above the threshold
@@ -236,12 +236,9 @@ class PitotMonitor:
         self._smooth = e if not math.isfinite(self._smooth) else self._smooth + a * (e - self._smooth)
         if not self.fault:  # the long-term mean: a running mean first, then first order (docstring)
             self._n_mean += 1
-            start = self._n_mean * dt < s.pitot_bias_tau
-            m = 0.0 if not math.isfinite(self._mean) else self._mean
-            m += (e - m) * (1.0 / self._n_mean if start else dt / max(s.pitot_bias_tau, dt))
-            self._mean = float(np.clip(m, -s.pitot_fault_threshold, s.pitot_fault_threshold)) if start else m
-        elif not math.isfinite(self._mean):
-            self._mean = 0.0  # armed while faulty (no data before): judged against no offset
+            self._mean += (e - self._mean) * max(1.0 / self._n_mean, dt / max(s.pitot_bias_tau, dt))
+            if self._n_mean * dt < s.pitot_bias_tau:  # still the running mean: held within the threshold
+                self._mean = float(np.clip(self._mean, -s.pitot_fault_threshold, s.pitot_fault_threshold))
         self.statistic = self._smooth - self._mean
         level = abs(self.statistic)
         threshold = self.threshold
