@@ -60,13 +60,18 @@ estimator's alpha takes up the difference until the airspeed has moved well away
 realistic flights it never failed the check). What gives it away is that the reading stops
 moving with the air: :class:`FrozenCheck` compares, over the last ``pitot_frozen_window``
 seconds, the slow variation of the reading (its 1-s means' standard deviation, less the
-part its own white noise explains) with that of the specific force f_z (less the steady
-turn's load factor), which gusts and manoeuvres move whatever the pitot does. Where f_z
+part its own white noise explains) with that of the body-z acceleration
+(:func:`body_z_acceleration`: f_z less what the attitude and the pitch rate explain), which
+gusts move whatever the pitot does. (Until 2026-12-18 f_z less only the steady turn's load
+factor: pull-ups and the start of turns moved it too, with the airspeed held, and a healthy
+reading looked frozen against them: the lowest healthy ratio on 28 flights never chosen on
+was 0.056 with the 20-s window, 0.030 with 14 s, at 42-61 s into the flight, where the
+autopilot levels off; with the pitch rate taken out, 0.094 with 16 s.) Where it
 moves (that slow standard deviation at least ``pitot_frozen_min_motion``) and the reading
 does not (the ratio below ``pitot_frozen_ratio`` for ``pitot_frozen_time`` seconds), the
 pitot is declared faulty ("frozen"); once the ratio is back above CLEAR_FACTOR (5) times
-that while f_z moves, for ``pitot_clear_time`` seconds, it is healthy again. In calm air
-nothing moves f_z and the check keeps its last decision: a frozen reading cannot be told
+that while the air moves, for ``pitot_clear_time`` seconds, it is healthy again. In calm air
+nothing moves the aircraft and the check keeps its last decision: a frozen reading cannot be told
 from a steady airspeed there. It uses no estimate, so it runs from the first full window on.
 """
 from __future__ import annotations
@@ -76,7 +81,7 @@ import math
 
 import numpy as np
 
-from .samples import Estimate, Sample
+from .samples import Estimate, Sample, rotation_nb
 from .settings import Settings
 
 MIN_LOAD = 2.0  # m/s^2: below this |f_z| the lift says little about the airspeed
@@ -99,33 +104,48 @@ def slow_std(x: np.ndarray, n_mean: int) -> float:
     return math.sqrt(max(float(np.var(means, ddof=1)) - noise / n_mean, 0.0))
 
 
+def body_z_acceleration(sample: Sample) -> float:
+    """f_z + g cos(theta) cos(phi) + q u^b, m/s^2: the body-z acceleration w-dot - p v (FRD:
+    w-dot = f_z + g cos(theta) cos(phi) + q u - p v), i.e. the specific force less what the
+    attitude and the pitch rate explain. A steady turn (q u = g sin(phi) tan(phi)) or a pull-up
+    leaves it near zero, the air's push (a gust changing alpha and the lift) does not. u^b is
+    the GNSS velocity along body x (the ground's, not the air's: the wind changes the small
+    q u term by a third at most here; the pitot, whose health is in question, is not used)."""
+    roll, pitch, yaw = sample.euler
+    u_body = float(rotation_nb(roll, pitch, yaw)[0] @ np.asarray(sample.v_ned, float))
+    return sample.fz + G * math.cos(pitch) * math.cos(roll) + sample.q * u_body
+
+
 class FrozenCheck:
     """Does the pitot reading still move with the air (module docstring)? ``add`` per sample;
-    ``ratio`` (the reading's slow standard deviation over f_z's, m/s per m/s^2) and ``moving``
-    (f_z moves enough to judge) are recomputed once a second from a full window."""
+    ``ratio`` (the reading's slow standard deviation over the body-z acceleration's, m/s per
+    m/s^2) and ``moving`` (the air moves the aircraft enough to judge) are recomputed once a
+    second from a full window."""
 
     def __init__(self, settings: Settings):
         n = max(2, int(round(settings.pitot_frozen_window * settings.rate)))
         self.n_mean = max(1, int(round(settings.rate)))
         self.min_motion = settings.pitot_frozen_min_motion
         self._pitot: collections.deque = collections.deque(maxlen=n)
-        self._fz: collections.deque = collections.deque(maxlen=n)  # f_z less the steady turn's load factor
+        self._accel: collections.deque = collections.deque(maxlen=n)  # body_z_acceleration, m/s^2
         self._since = 0  # samples since the last computation
         self.ratio = math.nan
         self.moving = False
 
-    def add(self, pitot: float, fz: float, roll: float, pitch: float) -> None:
-        """One sample (a missing reading is not added: the window bridges it)."""
-        if not (math.isfinite(pitot) and math.isfinite(fz)):
+    def add(self, sample: Sample) -> None:
+        """One sample (a missing reading, or one without a finite acceleration, is not added:
+        the window bridges it)."""
+        accel = body_z_acceleration(sample)
+        if not (math.isfinite(sample.pitot) and math.isfinite(accel)):
             return
-        self._pitot.append(pitot)
-        self._fz.append(fz + G * math.cos(pitch) / max(math.cos(roll), 0.3))
+        self._pitot.append(sample.pitot)
+        self._accel.append(accel)
         self._since += 1
         if len(self._pitot) == self._pitot.maxlen and self._since >= self.n_mean:
             self._since = 0
-            fz_motion = slow_std(np.array(self._fz), self.n_mean)
-            self.moving = fz_motion >= self.min_motion
-            self.ratio = slow_std(np.array(self._pitot), self.n_mean) / max(fz_motion, 1e-9)
+            motion = slow_std(np.array(self._accel), self.n_mean)
+            self.moving = motion >= self.min_motion
+            self.ratio = slow_std(np.array(self._pitot), self.n_mean) / max(motion, 1e-9)
 
 
 class PitotMonitor:
@@ -192,7 +212,7 @@ class PitotMonitor:
         check, s = self._frozen_check, self.s
         if check is None:
             return
-        check.add(sample.pitot, sample.fz, sample.euler[0], sample.euler[1])
+        check.add(sample)
         if not check.moving:  # calm air (or no full window yet): the decision stays
             self._frozen_time = 0.0
             return

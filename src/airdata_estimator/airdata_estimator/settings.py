@@ -146,19 +146,27 @@ class Settings:
     pitot_clear_time: float = 10.0
     # Frozen reading (pitot_monitor.FrozenCheck: a blocked pitot passes the lift check): over the
     # last pitot_frozen_window s, the reading's slow standard deviation (1-s means, its white noise
-    # taken out) per unit of f_z's (less the steady turn's load factor), where f_z's is at least
+    # taken out) per unit of the body-z acceleration's (pitot_monitor.body_z_acceleration: f_z
+    # less what the attitude and the pitch rate explain), where that is at least
     # pitot_frozen_min_motion (m/s^2; calmer air cannot tell a frozen reading from a steady
     # airspeed); below pitot_frozen_ratio ((m/s) / (m/s^2); 0: off) for pitot_frozen_time s is a
-    # fault, above 5 times it for pitot_clear_time s clears it. Chosen on training flights
-    # (realistic seeds 20-25 and three at W6 = 1, 2026-12-17): healthy ratios 0.08-0.28 at their
-    # 0.1 % quantile, blocked ones 0.000-0.015 at their median; with 0.03 for 3 s no false fault.
-    # The window sets how soon a blocked pitot is found (20.8-27.8 s after it froze on seven
-    # training flights; 15 s: 15.8-26.8 s; 10 s: 10.8-21.8 s but an 11-s false fault on seed 20;
-    # 20 s kept for the margin: 12 healthy flights, with ALFA and 10-12 m/s winds, are few).
-    pitot_frozen_ratio: float = 0.03
-    pitot_frozen_window: float = 20.0
-    pitot_frozen_min_motion: float = 0.25
-    pitot_frozen_time: float = 3.0
+    # fault, above 5 times it for pitot_clear_time s clears it. First chosen on realistic seeds
+    # 20-25 and three at W6 = 1 (2026-12-17: f_z less the steady turn's load factor, 20 s, 0.03,
+    # 3 s, 0.25). Re-chosen 2026-12-18 on training flights: seeds 20-29 blocked at 300 and at 450 s
+    # (20 flights) for the detection, healthy seeds 20-29 and 80-87 (8-12 m/s wind) for the
+    # margin, i.e. the lowest healthy ratio held over 2 s against the threshold. The 2026-12-17
+    # check: found 18.8-67.8 s after the freeze (median 21.8), more than 5 s after the reading was
+    # 1 m/s off on 4 of 20, margin 3.5; a 14-s window: 2 of 20 but margin 2.5, and on the flights
+    # never chosen on (seeds 10-19, 30-39, 50-57) its lowest healthy ratio was 0.030, a false
+    # fault's edge, where the autopilot levels off after the climb: the pull-up moved f_z, not
+    # the air. With the pitch rate taken out of f_z (these values): 13.8-47.8 s (median 19.8),
+    # 2 of 20 more than 5 s after (11.9, 8.0 s: gusts had put those readings 1 m/s off 4.9 and
+    # 11.8 s after they froze), margin 3.3; 14 s: 3 of 20, margin 2.5; 20 s and 0.05: 3 of 20. Then never
+    # chosen on: margin 2.35 (the 2026-12-17 check's 1.87), on ALFA 23 (132 s), no false fault.
+    pitot_frozen_ratio: float = 0.04
+    pitot_frozen_window: float = 16.0
+    pitot_frozen_min_motion: float = 0.2
+    pitot_frozen_time: float = 2.0
     # IMU-to-airframe pitch offset, rad (samples.with_imu_pitch_offset): how far the IMU's x
     # axis points above the airframe's reference axis (a configured mounting angle; not
     # estimated: in the model it is the same as a constant alpha offset, which K*C_L0 absorbs).

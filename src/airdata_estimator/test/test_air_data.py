@@ -5,7 +5,8 @@ import numpy as np
 import pytest
 
 from airdata_estimator.air_data import AirDataEstimator, output_uncertainty, wind_covariance
-from airdata_estimator.pitot_monitor import PitotMonitor, slow_std
+from airdata_estimator import pitot_monitor
+from airdata_estimator.pitot_monitor import PitotMonitor, body_z_acceleration, slow_std
 from airdata_estimator.samples import Estimate, Sample, SolverInfo, rotation_nb
 from airdata_estimator.settings import load_settings
 
@@ -175,7 +176,7 @@ def _gusty(monitor, n, t0=0.0, frozen_at=None, noise=0.15, gust=1.0, seed=0):
 def test_a_frozen_reading_is_found_where_the_air_moves_and_cleared_when_it_moves_again():
     """The lift check is not armed here (its 120 s): FrozenCheck alone. A reading that follows
     the gust is healthy; one frozen at 40 s (it stays within 5 % of the airspeed: the lift check
-    would pass it) is declared faulty once the 20-s window holds mostly frozen samples, and
+    would pass it) is declared faulty once the 16-s window holds mostly frozen samples, and
     healthy again 10 s after the reading moves with the air again."""
     m = PitotMonitor(load_settings("default"))
     assert not _gusty(m, 400).any()
@@ -184,6 +185,44 @@ def test_a_frozen_reading_is_found_where_the_air_moves_and_cleared_when_it_moves
     assert m.status.startswith("frozen") and m.detections == 1
     back = _gusty(m, 400, t0=80.0)
     assert not back[-1] and m.detections == 1
+
+
+def test_body_z_acceleration_takes_out_turns_and_pull_ups_not_gusts():
+    """w-dot = f_z + g cos(theta) cos(phi) + q u (FRD, p v = 0): zero in a steady coordinated
+    turn (f_z = -g / cos(phi), q = omega sin(phi), omega = g tan(phi) / V) and in a pull-up
+    (f_z = -g - q V), a gust's extra lift stays."""
+    g, va, phi = 9.81, 18.0, math.radians(30.0)
+    q_turn = g * math.tan(phi) / va * math.sin(phi)
+    turn = Sample(0.0, -g / math.cos(phi), q_turn, (va, 0.0, 0.0), (phi, 0.0, 0.0), 15.0, 100.0)
+    assert body_z_acceleration(turn) == pytest.approx(0.0, abs=1e-2)  # g = 9.81 against G
+    east = Sample(0.0, -g - 0.2 * va, 0.2, (0.0, va, 0.0), (0.0, 0.0, math.pi / 2), 15.0, 100.0)
+    assert body_z_acceleration(east) == pytest.approx(0.0, abs=1e-2)  # u^b from the heading
+    gust = Sample(0.0, -g - 1.5, 0.0, (va, 0.0, 0.0), (0.0, 0.0, 0.0), 15.0, 100.0)
+    assert body_z_acceleration(gust) == pytest.approx(-1.5, abs=1e-2)
+
+
+def test_a_held_airspeed_through_pull_ups_is_not_called_frozen(monkeypatch):
+    """The autopilot holds the airspeed (a healthy reading that barely moves) while it pitches
+    up and down (f_z moves by q u): the aircraft's manoeuvre, not the air's push, so nothing to
+    judge a frozen reading by (the 2026-12-17 check, f_z less only the turn's load factor, took
+    it for a frozen reading: shown with it below)."""
+    def fly(monitor):
+        rng = np.random.default_rng(3)
+        flags = []
+        for i in range(600):
+            t = 0.1 * i
+            q = 0.15 * math.sin(2 * math.pi * t / 8.0)  # rad/s
+            pitch = ALPHA - 0.15 * 8.0 / (2 * math.pi) * math.cos(2 * math.pi * t / 8.0)
+            sample = Sample(t, -9.81 * math.cos(pitch) - q * 18.0, q, (18.0, 0.0, 0.0), (0.0, pitch, 0.0),
+                            18.0 * math.cos(ALPHA) / GAMMA + rng.normal(0.0, 0.15), 100.0)
+            flags.append(monitor.update(sample, _estimate(t)))
+        return np.array(flags)
+
+    m = PitotMonitor(load_settings("default"))
+    assert not fly(m).any() and not m._frozen_check.moving
+    monkeypatch.setattr(pitot_monitor, "body_z_acceleration",  # the turn's load factor only
+                        lambda s: s.fz + 9.81 * math.cos(s.euler[1]) / math.cos(s.euler[0]))
+    assert fly(PitotMonitor(load_settings("default"))).any()
 
 
 def test_a_steady_reading_in_calm_air_is_not_called_frozen():
