@@ -20,14 +20,7 @@ first order), held within +-``pitot_fault_threshold`` while it does: a lift line
 far off when the monitor arms is the model's offset, a pitot farther off is a fault from
 the start. (Before 2026-12-18 the mean started at 0 and reached the offset over
 ``pitot_bias_tau``: a lift line 16 % off at arming was a fault at once, for 13.5 s from 123 s
-on the healthy realistic training flight seed 28.) After that start the mean learns only
-from samples whose statistic is within half the threshold (the band that clears a fault):
-a slow change of the lift line is followed, a fault growing towards the threshold does not
-pull the mean along. (Until 2026-12-18 it learnt from every sample before the fault was
-declared: over the 10-25 s a pitot drift takes to reach the threshold the 60-s mean took up
-to a fifth of it; on the training drifts, seeds 20-29 at 300 and 450 s, detection
-came 14.4 s after the drift was 1 m/s off on average, now 12.8 s; on seeds 30-39, never
-chosen on, 11.2 -> 10.5 s; no false fault on 46 healthy flights either way.) The pitot is declared faulty when the
+on the healthy realistic training flight seed 28.) The pitot is declared faulty when the
 statistic's magnitude stays above ``pitot_fault_threshold`` for ``pitot_fault_time``
 seconds, and healthy again when it stays below half the threshold for ``pitot_clear_time``
 seconds. The threshold is the larger of ``pitot_fault_threshold`` and ``pitot_fault_sigmas``
@@ -261,9 +254,7 @@ class PitotMonitor:
             return self._lift_fault
         a = dt / max(s.pitot_fault_tau, dt)
         self._smooth = e if not math.isfinite(self._smooth) else self._smooth + a * (e - self._smooth)
-        starting = self._n_mean * dt < s.pitot_bias_tau
-        if not self.fault and (starting or abs(self._smooth - self._mean) < 0.5 * self.threshold):
-            # the long-term mean: a running mean first, then first order, from consistent samples (docstring)
+        if not self.fault:  # the long-term mean: a running mean first, then first order (docstring)
             self._n_mean += 1
             self._mean += (e - self._mean) * max(1.0 / self._n_mean, dt / max(s.pitot_bias_tau, dt))
             if self._n_mean * dt < s.pitot_bias_tau:  # still the running mean: held within the threshold

@@ -128,8 +128,7 @@ class Settings:
     wind_valid_std: float = 0.5
     # Pitot monitor (pitot_monitor.py): e = Va_pitot / Va_lift - 1 smoothed over tau (s), minus its
     # long-term mean (over bias_tau, s; the running mean of the checks until it has bias_tau s of
-    # them, held within +-threshold; after that fed only by samples within half the threshold of
-    # it, so that a growing fault does not pull it along): above the threshold for fault_time (s) declares a fault,
+    # them, held within +-threshold): above the threshold for fault_time (s) declares a fault,
     # below half of it for clear_time (s) clears it.
     # The monitor arms pitot_monitor_start (s) after the first valid estimate: the lift
     # coefficients it checks against must have been learnt first (their covariance alone is

@@ -69,23 +69,6 @@ def test_a_steady_bias_is_learnt_a_change_is_a_fault():
     assert drop[-1] and m.detections == 1
 
 
-def test_the_long_term_mean_follows_a_slow_lift_change_not_a_growing_fault():
-    """Defaults. A lift line that moves 10 % over 600 s is followed (the 60-s first order lags a
-    ramp by slope * tau = 0.01); a pitot losing 1 % a second is declared faulty, and the mean
-    stops learning once the statistic leaves half the threshold (0.075, about 9 s into the ramp
-    with the 2-s smoothing): it moves by about 0.01 * 9^2 / 2 / 60 = 0.007 (0.0077), where
-    learning up to the detection, as the monitor did before 2026-12-18, moved it by 0.030 and
-    the detection came at 19.9 s instead of 18.1 s."""
-    m = PitotMonitor(load_settings("default", pitot_monitor_start=0.0))
-    assert not _run(m, [1.0] * 1200).any()  # past the running-mean start
-    slow = 1.0 + 0.1 * np.arange(6000) / 6000.0
-    assert not _run(m, list(slow), t0=120.0).any() and abs(m.statistic) < 0.015
-    before = m._mean
-    ramp = _run(m, list(slow[-1] * (1.0 - 0.01 * 0.1 * np.arange(1, 301))), t0=720.0)
-    assert ramp.any() and m.detections == 1
-    assert 0.003 < before - m._mean < 0.012
-
-
 def test_a_lift_line_off_when_the_monitor_arms_is_its_offset_a_pitot_far_off_is_a_fault():
     """The long-term mean starts as the running mean of the checked samples, held within the
     threshold (0.15) while it does: a pitot/lift ratio 14 % or 18 % off from the first checked
