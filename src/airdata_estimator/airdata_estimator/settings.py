@@ -161,8 +161,9 @@ class Settings:
     # fault's edge, where the autopilot levels off after the climb: the pull-up moved f_z, not
     # the air. With the pitch rate taken out of f_z (these values): 13.8-47.8 s (median 19.8),
     # 2 of 20 more than 5 s after (11.9, 8.0 s: gusts had put those readings 1 m/s off 4.9 and
-    # 11.8 s after they froze), margin 3.3; 14 s: 3 of 20, margin 2.5; 20 s and 0.05: 3 of 20. Then never
-    # chosen on: margin 2.35 (the 2026-12-17 check's 1.87), on ALFA 23 (132 s), no false fault.
+    # 11.8 s after they froze), margin 3.3; 14 s: 3 of 20, margin 2.5; 20 s and 0.05: 3 of 20.
+    # Then never chosen on: margin 2.35 (the 2026-12-17 check's 1.87), on ALFA 23 (132 s), no
+    # false fault.
     pitot_frozen_ratio: float = 0.04
     pitot_frozen_window: float = 16.0
     pitot_frozen_min_motion: float = 0.2
