@@ -43,10 +43,19 @@ farther from the circle fit than the fit's own error (air_data.py's cross-check;
 of wind the MHE's is 1.7-3.7 m/s off when the monitor arms), the lift coefficients were learnt
 on a wrong airspeed, and the statistic reached 0.17-0.25 on healthy pitots (seeds 57, 61, 62,
 false faults of 23-365 s, the threshold at its fixed 0.15). The fixed threshold
-``pitot_fault_threshold`` is then ``cross_check_fault_factor`` times larger (``lift_suspect``);
-the spread-based one is not scaled: where the check is already noisy it is large already,
-and doubling it as well hid a drift in 10 m/s of wind completely (seed 73: not detected, the
-airspeed followed the reading down to 4 m/s and the estimator diverged, 26 resets).
+``pitot_fault_threshold`` is then ``cross_check_fault_factor`` times larger
+(``lift_suspect``), and once the steady wind agrees again the factor relaxes to 1 over
+``pitot_bias_tau`` (first order): the lift line learnt on the wrong airspeed is learnt again
+only as fast as the check's long-term mean follows it. (Until 2026-12-18 it fell to 1 at once,
+and on 10-12 m/s flights of W6 = the wind speed a healthy pitot was declared faulty 1-68 s
+after the suspicion ended: seed 57 at 164 and 213 s (-0.17 against 0.15; 675 ticks in all),
+seeds 94 and 97, never chosen on, at 193 and 233 s (+0.26 against 0.23, +0.30 against 0.20;
+324 and 119 ticks); none since. Seed 50, suspect throughout, still is, from 154 s: +0.38
+against 0.30. Cost: drifts found 0.6 s later on the training flights on average, up to 3.5 s
+where the suspicion ended shortly before.) The spread-based threshold is not scaled: where the
+check is already noisy it is large already, and doubling it as well hid a drift in 10 m/s of
+wind completely (seed 73: not detected, the airspeed followed the reading down to 4 m/s and
+the estimator diverged, 26 resets).
 
 The check needs learnt lift coefficients: it runs only from ``pitot_monitor_start`` seconds
 after the first valid estimate on, while the estimate is valid,
@@ -173,8 +182,9 @@ class PitotMonitor:
         self._t_valid: float | None = None  # time of the first valid estimate
         # set by AirDataEstimator while its cross-check finds the steady wind off (air_data.py):
         # the lift line was then learnt on a wrong airspeed, and the threshold is
-        # cross_check_fault_factor times larger
+        # cross_check_fault_factor times larger, relaxing to 1 over pitot_bias_tau afterwards
         self.lift_suspect = False
+        self._suspect_factor = 1.0
 
     @property
     def frozen_ratio(self) -> float:
@@ -185,9 +195,20 @@ class PitotMonitor:
     def threshold(self) -> float:
         """pitot_fault_threshold, or pitot_fault_sigmas times the statistic's RMS in healthy
         flight where that is larger; while ``lift_suspect`` the first is cross_check_fault_factor
-        times larger (the second is the check's measured noise and stays)."""
-        floor = self.s.pitot_fault_threshold * (self.s.cross_check_fault_factor if self.lift_suspect else 1.0)
-        return max(floor, self.s.pitot_fault_sigmas * math.sqrt(self._spread2_past[0]))
+        times larger, and relaxes back over pitot_bias_tau after it (the second is the check's
+        measured noise and stays)."""
+        factor = self.s.cross_check_fault_factor if self.lift_suspect else self._suspect_factor
+        spread = self.s.pitot_fault_sigmas * math.sqrt(self._spread2_past[0])
+        return max(self.s.pitot_fault_threshold * factor, spread)
+
+    def _relax_suspect_factor(self) -> None:
+        """One tick of the suspect factor: cross_check_fault_factor while ``lift_suspect``,
+        then 1 + (factor - 1) exp(-t / pitot_bias_tau) t seconds after it (module docstring)."""
+        s = self.s
+        if self.lift_suspect:
+            self._suspect_factor = s.cross_check_fault_factor
+        else:
+            self._suspect_factor = 1.0 + (self._suspect_factor - 1.0) * math.exp(-s.dt / max(s.pitot_bias_tau, s.dt))
 
     def consistency(self, sample: Sample, last: Estimate | None) -> float:
         """e = Va_pitot / Va_lift - 1 at this sample, or NaN where it cannot be checked."""
@@ -227,6 +248,7 @@ class PitotMonitor:
     def update(self, sample: Sample, last: Estimate | None) -> bool:
         """True if the pitot reading of ``sample`` must not be used."""
         was = self.fault
+        self._relax_suspect_factor()
         self._update_frozen(sample)
         self._lift_fault = self._update_lift(sample, last)
         self.fault = self._lift_fault or self.frozen

@@ -485,3 +485,27 @@ def test_a_suspect_lift_line_needs_a_larger_inconsistency():
     assert m.threshold == pytest.approx(0.4)
     m.lift_suspect = False
     assert m.threshold == pytest.approx(0.4)
+
+
+def test_a_suspect_lift_lines_larger_threshold_relaxes_over_bias_tau():
+    """Once the steady wind agrees again (lift_suspect falls), the factor 2 relaxes to 1 as
+    1 + exp(-t / pitot_bias_tau): the fixed threshold 0.1 is 0.2 while suspect, 0.1 (1 + e^-1)
+    one bias_tau (60 s) later and 0.1 (1 + e^-5) after five. So a pitot 15 % low for the 10 s
+    right after the suspicion ends is no fault (the threshold is still 0.1 (1 + e^-1/6) = 0.185
+    at their end; before 2026-12-18 it fell to 0.1 at once and this was a fault), and the same
+    5 min later is. (The spread-based threshold is off: pitot_fault_sigmas 0.)"""
+    s = load_settings("default", pitot_monitor_start=0.0, pitot_bias_tau=60.0, pitot_fault_threshold=0.1,
+                      cross_check_fault_factor=2.0, pitot_fault_sigmas=0.0)
+    m = PitotMonitor(s)
+    m.lift_suspect = True
+    _run(m, [1.0] * 600)
+    assert m.threshold == pytest.approx(0.2)
+    m.lift_suspect = False
+    assert not _run(m, [0.85] * 100, t0=60.0).any()  # 10 s at 15 % low, from 0.1 s after
+    _run(m, [1.0] * 500, t0=70.0)
+    assert m.threshold == pytest.approx(0.1 * (1.0 + math.exp(-1.0)), rel=1e-9)
+    _run(m, [1.0] * 2400, t0=120.0)
+    assert m.threshold == pytest.approx(0.1 * (1.0 + math.exp(-5.0)), rel=1e-9)
+    assert _run(m, [0.85] * 100, t0=360.0)[-1]
+    m.lift_suspect = True  # suspect again: the full factor at once
+    assert m.threshold == pytest.approx(0.2)
