@@ -119,7 +119,7 @@ class Settings:
     cross_check_fit_error: float = 1.0
     # ... and while it widens, the pitot monitor's fixed threshold (pitot_fault_threshold, not
     # the spread-based one) is this many times larger (pitot_monitor.py: the lift line was
-    # learnt on a wrong airspeed). 1: off.
+    # learnt on a wrong airspeed), relaxing to 1 over pitot_bias_tau once it agrees. 1: off.
     cross_check_fault_factor: float = 1.0
     beta_valid_std: float = 0.0349  # rad (2 deg): beta_valid falls above this standard deviation
     # m/s: wind_valid falls when the total wind's horizontal standard deviation (its largest, in
