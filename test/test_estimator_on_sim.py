@@ -151,7 +151,8 @@ def test_the_pitot_jacobian_removes_the_scale_bias_in_turbulence():
     squares of eq. 25 put it 6.4 % low on this flight (seed 41, measured 2026-12-18; 7.2 % on
     seed 42), with it (kappa 0.8, the formula's value for `default`'s noise: (0.0047 + 0.001) /
     (0.0047 + 0.001 + 1.32 x 0.001)) 0.7 % (seed 42: 0.1 %). Bounds: within 2 % with it, and
-    without it at least 4 % low, so that the term is what does it."""
+    without it at least 4 % low, so that the term is what does it; within 2 % with kappa from
+    the formula per sample (gamma_jacobian_auto) too."""
     import dataclasses
 
     from uav_sim.sensors import sensor_config
@@ -163,8 +164,11 @@ def test_the_pitot_jacobian_removes_the_scale_bias_in_turbulence():
     free = {"P0": base.P0[:8] + (1e-2,), "Q": base.Q[:8] + (1e-10,),  # gamma free and bounded, as in `real`
             "p_min": base.p_min[:5] + (0.5,)}
     gamma = {}
-    for kappa in (0.0, 0.8):
-        cols = run_estimator(make_estimator("mhe", base.replace(**free, gamma_jacobian_weight=kappa)), samples)
+    for kappa in (0.0, 0.8, "auto"):
+        change = {"gamma_jacobian_auto": True} if kappa == "auto" else {"gamma_jacobian_weight": kappa}
+        cols = run_estimator(make_estimator("mhe", base.replace(**free, **change)), samples)
         gamma[kappa] = float(np.median(cols["gamma"][cols["t"] >= 150.0]))
     assert abs(gamma[0.8] / 1.15 - 1.0) <= 0.02
     assert gamma[0.0] / 1.15 - 1.0 <= -0.04
+    # gamma_jacobian_auto computes kappa from the same formula per sample: the same result
+    assert abs(gamma["auto"] / 1.15 - 1.0) <= 0.02

@@ -74,8 +74,11 @@ VARIANTS = {
     "wind_Q/100": _scaled("Q", (3, 4, 5), 0.01), "wind_Q*100": _scaled("Q", (3, 4, 5), 100.0),
     "gamma_Q/100": _scaled("Q", (8,), 0.01), "gamma_Q*100": _scaled("Q", (8,), 100.0),
     "mean_tau 30": _set(turbulence_mean_tau=30.0), "mean_tau 120": _set(turbulence_mean_tau=120.0),
-    "gamma_jac/2": lambda s: {"gamma_jacobian_weight": s.gamma_jacobian_weight / 2.0},
-    "gamma_jac*2": lambda s: {"gamma_jacobian_weight": min(1.0, s.gamma_jacobian_weight * 2.0)},
+    # the fixed log-Jacobian weight (gamma_jacobian_auto off: what `real` had until 2026-12-18), half and twice it
+    "gamma_jac fixed": _set(gamma_jacobian_auto=False),
+    "gamma_jac/2": lambda s: {"gamma_jacobian_auto": False, "gamma_jacobian_weight": s.gamma_jacobian_weight / 2.0},
+    "gamma_jac*2": lambda s: {"gamma_jacobian_auto": False,
+                              "gamma_jacobian_weight": min(1.0, s.gamma_jacobian_weight * 2.0)},
 }
 
 

@@ -126,11 +126,31 @@ def _pitot_jacobian(P, PS, s: Settings):
     (0.0047, 0.0064, 1.27 x 0.045). A sample without a reading (input-noise variance
     NO_INFORMATION) has none: the weight per sample is W_ur times its inverse input-noise
     variance (1 for a reading, W_ur / 1e6 without), so a dropout does not pull gamma up."""
+    L = P["U"].shape[1] - 1
+    if s.gamma_jacobian_auto:
+        return sum(-2.0 * _jacobian_fraction(P, j, s) * ca.log(PS[j][5]) for j in range(1, L + 1))
     kappa = s.gamma_jacobian_weight
     if kappa <= 0.0:
         return ca.DM(0.0)
-    L = P["U"].shape[1] - 1
     return sum(-2.0 * kappa * s.W[6] * P["Wu_inv"][3, j] * ca.log(PS[j][5]) for j in range(1, L + 1))
+
+
+def _jacobian_fraction(P, j: int, s: Settings):
+    """kappa_j = (q / 2 + R_ub) / (q / 2 + R_ub + gamma^2 W_ur) for sample j of the window
+    (``Settings.gamma_jacobian_auto``; _pitot_jacobian's docstring), from the window's data:
+    q = W_t sigma_u^2 2 dt V_a-bar / L_u, the body-x turbulence's increment variance per
+    sample at the sample's altitude and the W6 in use (eq. 8, 11, 20; V_a-bar with the arrival
+    steady wind), R_ub and W_ur the sample's u^b measurement and u_r^m input-noise variances
+    (NO_INFORMATION without a reading: kappa about 0), gamma the arrival mean's. All are data
+    or the arrival mean, not decision variables: the term keeps its -2 kappa log(gamma) shape.
+    With `real`'s values at cruise, 0.14 at 200 m in W6 = 6 m/s, 0.24 in W6 = 12."""
+    u = P["U"][:, j]
+    h = u[7]
+    sigma_u = model.turbulence_intensity(h, P["w6"])[0]
+    q = s.W[0] * sigma_u ** 2 * 2.0 * s.dt * model.vbar_a(u, P["p_hat"]) / model.length_scales(h)[0]
+    r_ub = 1.0 / P["R_inv"][1, j]
+    w_ur = 1.0 / P["Wu_inv"][3, j]
+    return (0.5 * q + r_ub) / (0.5 * q + r_ub + P["p_hat"][5] ** 2 * w_ur)
 
 
 class _Layout:

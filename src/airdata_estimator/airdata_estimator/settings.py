@@ -86,6 +86,10 @@ class Settings:
     # per pitot sample in the window's cost, the term eq. 25 leaves out with the reading an input;
     # without it a free gamma is biased low in turbulence. 0: off (the paper's cost).
     gamma_jacobian_weight: float = 0.0
+    # ... or, if true, kappa per pitot sample from that formula (mhe_nlp._jacobian_fraction: the
+    # window's altitude, airspeed and W6, R u^b, W u_r^m, the arrival gamma) in place of the
+    # fixed gamma_jacobian_weight: stronger turbulence, larger kappa.
+    gamma_jacobian_auto: bool = False
     # Outputs (air_data.py). The stall angle of the stall margin, rad: the default is the X8's
     # stall blending angle alpha0 = 0.267 rad (pyfly, ../shared/notes/x8-parameters.md).
     stall_alpha: float = 0.267
@@ -234,7 +238,7 @@ class Settings:
             raise SettingsError("'turbulence_mean_tau' must be non-negative (0: off)")
         if not 0.0 <= self.gamma_jacobian_weight <= 1.0:
             raise SettingsError("'gamma_jacobian_weight' must be in [0, 1] (0: off)")
-        if self.gamma_jacobian_weight > 0.0 and not self.p_min[5] > 0.0:
+        if (self.gamma_jacobian_weight > 0.0 or self.gamma_jacobian_auto) and not self.p_min[5] > 0.0:
             raise SettingsError("'gamma_jacobian_weight' needs a positive lower bound on gamma (p_min[5]): "
                                 "its term is -2 kappa log(gamma)")
         if not abs(self.imu_pitch_offset) <= 0.35:

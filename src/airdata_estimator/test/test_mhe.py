@@ -32,7 +32,7 @@ def test_wrap_angle_keeps_the_direction_in_minus_pi_to_pi():
 
 @pytest.mark.parametrize("kappa", [0.0, 0.15, 1.0])
 def test_the_pitot_jacobian_is_minus_two_kappa_log_gamma_per_pitot_sample(kappa):
-    """mhe_nlp._pitot_jacobian (Settings.gamma_jacobian_weight): -2 kappa log(gamma) for each of
+    """mhe_nlp._pitot_jacobian (Settings.gamma_jacobian_weight, auto off): -2 kappa log(gamma) for each of
     samples 1..L that has a reading; a sample without one (input-noise variance NO_INFORMATION)
     adds W_ur / 1e6 of it, so a pitot dropout does not pull gamma up."""
     import casadi as ca
@@ -41,7 +41,7 @@ def test_the_pitot_jacobian_is_minus_two_kappa_log_gamma_per_pitot_sample(kappa)
     from airdata_estimator.mhe_nlp import _parameters, _pitot_jacobian, parameters
     from airdata_estimator.settings import load_settings
 
-    s = load_settings("real", gamma_jacobian_weight=kappa)
+    s = load_settings("real", gamma_jacobian_weight=kappa, gamma_jacobian_auto=False)
     L = 4
     P, par = _parameters(L)
     gamma = ca.SX.sym("gamma", L + 1)
@@ -55,3 +55,43 @@ def test_the_pitot_jacobian_is_minus_two_kappa_log_gamma_per_pitot_sample(kappa)
     g = np.full(L + 1, 1.13)
     expected = -2.0 * kappa * (L - 1 + s.W[6] / NO_INFORMATION) * math.log(1.13)
     assert float(f(vec, g)) == pytest.approx(expected, rel=1e-12, abs=1e-15)
+
+
+def test_the_auto_pitot_jacobian_takes_kappa_from_the_turbulence_and_the_sensors():
+    """Settings.gamma_jacobian_auto (mhe_nlp._jacobian_fraction): kappa_j = (q/2 + R_ub) /
+    (q/2 + R_ub + gamma^2 W_ur) per sample, q = sigma_u^2 2 dt V / L_u (eq. 8, 11, 20), here
+    checked against the formula by hand at 200 m and 18 m/s in W6 = 6 and 12: 0.14 and 0.24
+    with `real`'s R_ub 0.0064 and W_ur 0.045 at gamma 1.13; stronger turbulence, larger kappa;
+    a sample without a reading has kappa about 0."""
+    import casadi as ca
+
+    from airdata_estimator.mhe import NO_INFORMATION
+    from airdata_estimator.mhe_nlp import _parameters, _pitot_jacobian, parameters
+    from airdata_estimator.settings import load_settings
+
+    s = load_settings("real", gamma_jacobian_auto=True)
+    L = 4
+    P, par = _parameters(L)
+    gamma = ca.SX.sym("gamma", L + 1)
+    PS = [ca.vertcat(ca.SX.zeros(5), gamma[j]) for j in range(L + 1)]
+    f = ca.Function("pitot_jacobian", [par, gamma], [ca.SX(_pitot_jacobian(P, PS, s))])
+    U = np.zeros(P["U"].shape)
+    U[0, :], U[3, :], U[7, :] = 18.0, 18.0 / 1.13, 200.0  # u^b 18 m/s level with no wind, attitude 0, h 200 m
+    r_inv = np.tile(1.0 / np.array(s.R_normal)[:, None], (1, L + 1))
+    wu_inv = np.tile(1.0 / np.array(s.W[3:])[:, None], (1, L + 1))
+    wu_inv[3, 2] = 1.0 / NO_INFORMATION  # sample 2 without a reading
+    p_hat = np.array([0.0, 0.0, 0.0, 0.01, 0.5, 1.13])
+    g = np.full(L + 1, 1.13)
+    kappas = []
+    for w6 in (6.0, 12.0):
+        vec = parameters(U, np.zeros(P["Z"].shape), np.zeros(3), p_hat, np.zeros(P["P_inv"].shape), r_inv, wu_inv,
+                         0.0, w6)
+        sigma_u = 0.1 * w6 / (0.177 + 0.0027 * 200.0) ** 0.4
+        L_u = 200.0 / (0.177 + 0.0027 * 200.0) ** 1.2
+        q = s.W[0] * sigma_u ** 2 * 2.0 * s.dt * 18.0 / L_u
+        k = (q / 2 + s.R_normal[1]) / (q / 2 + s.R_normal[1] + 1.13 ** 2 * s.W[6])
+        k_none = (q / 2 + s.R_normal[1]) / (q / 2 + s.R_normal[1] + 1.13 ** 2 * NO_INFORMATION)
+        expected = -2.0 * (3 * k + k_none) * math.log(1.13)
+        assert float(f(vec, g)) == pytest.approx(expected, rel=1e-9)
+        kappas.append(k)
+    assert kappas[0] == pytest.approx(0.14, abs=0.005) and kappas[1] == pytest.approx(0.24, abs=0.005)

@@ -54,6 +54,7 @@ def test_known_pitch_rate_lift_moves_to_the_measurement():
 def test_real_preset_and_the_new_settings_are_checked():
     s = load_settings("real")
     assert s.gnss_velocity_latency == 0.1 and s.turbulence_mean_tau == 0.0 and s.gamma_jacobian_weight == 0.15
+    assert s.gamma_jacobian_auto and not load_settings("default").gamma_jacobian_auto
     assert s.P0[8] == 1e-2 and s.W[6] == 0.045 and s.attitude_std == pytest.approx((0.0087, 0.0349))
     assert s.solver == "rti" and s.rti_iterations == 2
     d = load_settings("default")

@@ -78,7 +78,15 @@ gnss_velocity_latency: 0.1
 # 0.320 / 0.333, better on 19 of 20; alpha_aero 0.571 / 0.387 against 0.580 / 0.396 deg; the
 # steady wind north 0.309 against 0.306, east 0.368 against 0.347 m/s; airspeed 2-sigma
 # coverage 0.98. 0.15 is the training flights' best and the formula's value.
+# Since 2026-12-18 (later), kappa is that formula's value per sample (gamma_jacobian_auto,
+# mhe_nlp._jacobian_fraction: the window's altitude and airspeed and the W6 in use), not the
+# fixed 0.15 (kept below for gamma_jacobian_auto: false): 0.14 at 200 m in W6 = 6, 0.24 in
+# W6 = 12. Not tuned: measured after the choice, on 11 flights in 10-12 m/s with W6 = the wind
+# speed airspeed 1.42 -> 1.00 m/s mean (better on 11 of 11), on training seeds 20-29 (6 m/s)
+# within +-0.03 m/s of the fixed weight, on seeds 80-87 (8-12 m/s, W6 6-8) 0.63 -> 0.50
+# (better on 7 of 8; docs/realistic-sensors-notes.md).
 gamma_jacobian_weight: 0.15
+gamma_jacobian_auto: true
 turbulence_mean_tau: 0.0
 fz_huber_k: 3.0
 attitude_std: [0.0087, 0.0349]   # rad: 0.5 deg roll/pitch, 2 deg yaw (AHRS errors; air_data.py)
