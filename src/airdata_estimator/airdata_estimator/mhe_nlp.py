@@ -138,16 +138,15 @@ def _pitot_jacobian(P, PS, s: Settings):
 def _jacobian_fraction(P, j: int, s: Settings):
     """kappa_j = (q / 2 + R_ub) / (q / 2 + R_ub + gamma^2 W_ur) for sample j of the window
     (``Settings.gamma_jacobian_auto``; _pitot_jacobian's docstring), from the window's data:
-    q = W_t sigma_u^2 2 dt V_a-bar / L_u, the body-x turbulence's increment variance per
-    sample at the sample's altitude and the W6 in use (eq. 8, 11, 20; V_a-bar with the arrival
-    steady wind), R_ub and W_ur the sample's u^b measurement and u_r^m input-noise variances
-    (NO_INFORMATION without a reading: kappa about 0), gamma the arrival mean's. All are data
-    or the arrival mean, not decision variables: the term keeps its -2 kappa log(gamma) shape.
-    With `real`'s values at cruise, 0.14 at 200 m in W6 = 6 m/s, 0.24 in W6 = 12."""
-    u = P["U"][:, j]
-    h = u[7]
-    sigma_u = model.turbulence_intensity(h, P["w6"])[0]
-    q = s.W[0] * sigma_u ** 2 * 2.0 * s.dt * model.vbar_a(u, P["p_hat"]) / model.length_scales(h)[0]
+    q = W_t sigma_u^2 2 dt V_a-bar / L_u (model.turbulence_noise's scale, squared), the
+    body-x turbulence's increment variance per sample at the sample's altitude and the W6 in
+    use (eq. 8, 11, 20; V_a-bar with the arrival steady wind), R_ub and W_ur the sample's u^b
+    measurement and u_r^m input-noise variances (NO_INFORMATION without a reading: kappa
+    about 0), gamma the arrival mean's. All are data or the arrival mean, not decision
+    variables: the term keeps its -2 kappa log(gamma) shape. With `real`'s values at cruise,
+    0.14 at 200 m in W6 = 6 m/s, 0.24 in W6 = 12."""
+    scale = model.turbulence_noise(P["U"][:, j], P["p_hat"], ca.DM.ones(NX), s.dt, P["w6"])[0]  # eq. 20, body x
+    q = s.W[0] * scale ** 2
     r_ub = 1.0 / P["R_inv"][1, j]
     w_ur = 1.0 / P["Wu_inv"][3, j]
     return (0.5 * q + r_ub) / (0.5 * q + r_ub + P["p_hat"][5] ** 2 * w_ur)

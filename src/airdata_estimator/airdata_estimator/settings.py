@@ -239,7 +239,8 @@ class Settings:
         if not 0.0 <= self.gamma_jacobian_weight <= 1.0:
             raise SettingsError("'gamma_jacobian_weight' must be in [0, 1] (0: off)")
         if (self.gamma_jacobian_weight > 0.0 or self.gamma_jacobian_auto) and not self.p_min[5] > 0.0:
-            raise SettingsError("'gamma_jacobian_weight' needs a positive lower bound on gamma (p_min[5]): "
+            name = "gamma_jacobian_auto" if self.gamma_jacobian_auto else "gamma_jacobian_weight"
+            raise SettingsError(f"'{name}' needs a positive lower bound on gamma (p_min[5]): "
                                 "its term is -2 kappa log(gamma)")
         if not abs(self.imu_pitch_offset) <= 0.35:
             raise SettingsError("'imu_pitch_offset' must be within +-0.35 rad (20 deg)")

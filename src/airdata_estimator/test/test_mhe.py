@@ -30,23 +30,31 @@ def test_wrap_angle_keeps_the_direction_in_minus_pi_to_pi():
     assert wrap_angle(math.pi) == pytest.approx(-math.pi) and wrap_angle(0.25) == pytest.approx(0.25)
 
 
+def _pitot_jacobian_function(s, L):
+    """(the window's parameter symbols, f(parameter vector, gamma per sample) -> the pitot's
+    log-Jacobian term of mhe_nlp._pitot_jacobian with settings s), gamma free per sample."""
+    import casadi as ca
+
+    from airdata_estimator.mhe_nlp import _parameters, _pitot_jacobian
+
+    P, par = _parameters(L)
+    gamma = ca.SX.sym("gamma", L + 1)
+    PS = [ca.vertcat(ca.SX.zeros(5), gamma[j]) for j in range(L + 1)]
+    return P, ca.Function("pitot_jacobian", [par, gamma], [ca.SX(_pitot_jacobian(P, PS, s))])
+
+
 @pytest.mark.parametrize("kappa", [0.0, 0.15, 1.0])
 def test_the_pitot_jacobian_is_minus_two_kappa_log_gamma_per_pitot_sample(kappa):
     """mhe_nlp._pitot_jacobian (Settings.gamma_jacobian_weight, auto off): -2 kappa log(gamma) for each of
     samples 1..L that has a reading; a sample without one (input-noise variance NO_INFORMATION)
     adds W_ur / 1e6 of it, so a pitot dropout does not pull gamma up."""
-    import casadi as ca
-
     from airdata_estimator.mhe import NO_INFORMATION
-    from airdata_estimator.mhe_nlp import _parameters, _pitot_jacobian, parameters
+    from airdata_estimator.mhe_nlp import parameters
     from airdata_estimator.settings import load_settings
 
     s = load_settings("real", gamma_jacobian_weight=kappa, gamma_jacobian_auto=False)
     L = 4
-    P, par = _parameters(L)
-    gamma = ca.SX.sym("gamma", L + 1)
-    PS = [ca.vertcat(ca.SX.zeros(5), gamma[j]) for j in range(L + 1)]
-    f = ca.Function("pitot_jacobian", [par, gamma], [ca.SX(_pitot_jacobian(P, PS, s))])
+    P, f = _pitot_jacobian_function(s, L)
     wu_inv = np.tile(1.0 / np.array(s.W[3:])[:, None], (1, L + 1))
     wu_inv[3, 2] = 1.0 / NO_INFORMATION  # sample 2 without a reading
     zeros = np.zeros
@@ -63,18 +71,13 @@ def test_the_auto_pitot_jacobian_takes_kappa_from_the_turbulence_and_the_sensors
     checked against the formula by hand at 200 m and 18 m/s in W6 = 6 and 12: 0.14 and 0.24
     with `real`'s R_ub 0.0064 and W_ur 0.045 at gamma 1.13; stronger turbulence, larger kappa;
     a sample without a reading has kappa about 0."""
-    import casadi as ca
-
     from airdata_estimator.mhe import NO_INFORMATION
-    from airdata_estimator.mhe_nlp import _parameters, _pitot_jacobian, parameters
+    from airdata_estimator.mhe_nlp import parameters
     from airdata_estimator.settings import load_settings
 
     s = load_settings("real", gamma_jacobian_auto=True)
     L = 4
-    P, par = _parameters(L)
-    gamma = ca.SX.sym("gamma", L + 1)
-    PS = [ca.vertcat(ca.SX.zeros(5), gamma[j]) for j in range(L + 1)]
-    f = ca.Function("pitot_jacobian", [par, gamma], [ca.SX(_pitot_jacobian(P, PS, s))])
+    P, f = _pitot_jacobian_function(s, L)
     U = np.zeros(P["U"].shape)
     U[0, :], U[3, :], U[7, :] = 18.0, 18.0 / 1.13, 200.0  # u^b 18 m/s level with no wind, attitude 0, h 200 m
     r_inv = np.tile(1.0 / np.array(s.R_normal)[:, None], (1, L + 1))
