@@ -89,11 +89,12 @@ def estimate_and_score(path, settings, skip: float, fault_at: float | None = Non
     ev = evaluate(cols, truth, skip, fault_at=fault_at)
     late = cols["t"] >= 200.0
     return {"rmse": ev.rmse, "baselines": ev.baselines, "coverage": ev.coverage, "beta_valid": ev.beta_valid,
-            "wind_valid": ev.wind_valid, "pitot_fault": ev.pitot_fault, "coefficients": ev.coefficients,
+            "wind_valid": ev.wind_valid, "alpha_valid": ev.alpha_valid, "pitot_fault": ev.pitot_fault, "coefficients": ev.coefficients,
             "gamma_after_200s": float(np.median(cols["gamma"][late])) if late.any() else None}
 
 
-FLAGS = {"beta_deg": ("beta_valid", "deg"), "wind_n_mps": ("wind_valid", "n_mps"), "wind_e_mps": ("wind_valid", "e_mps")}
+FLAGS = {"beta_deg": ("beta_valid", "deg"), "wind_n_mps": ("wind_valid", "n_mps"), "wind_e_mps": ("wind_valid", "e_mps"),
+         "alpha_aero_deg": ("alpha_valid", "aero_deg"), "alpha_wind_deg": ("alpha_valid", "wind_deg")}
 
 
 def _earns_its_place(r: dict, key: str) -> bool:
@@ -168,12 +169,11 @@ def main(args: argparse.Namespace) -> int:
           f"(beats doing nothing on {steady_beats}/{len(acc)}"
           + (f"; the simulated steady wind has no {' or '.join(lacks)} component, so per axis no wind is exact there)"
              if lacks else ")"))
-    bv = [r["beta_valid"] for r in acc if r["beta_valid"]]
-    if bv:
-        print(f"\nbeta_valid on {_mean_sd([100 * b['share_valid'] for b in bv])} % of the ticks")
-    wv = [r["wind_valid"] for r in acc if r["wind_valid"]]
-    if wv:
-        print(f"wind_valid on {_mean_sd([100 * w['share_valid'] for w in wv])} % of the ticks")
+    print()
+    for flag in ("beta_valid", "alpha_valid", "wind_valid"):
+        shares = [100 * r[flag]["share_valid"] for r in acc if r.get(flag)]
+        if shares:
+            print(f"{flag} on {_mean_sd(shares)} % of the ticks")
     gam = [r["gamma_after_200s"] for r in acc]
     eff = [r["coefficients"].get("gamma_effective_truth") for r in acc]
     va, raw = [r["rmse"]["airspeed_mps"] for r in acc], [r["baselines"]["airspeed_mps"] for r in acc]

@@ -55,6 +55,11 @@ with a standard deviation, a validity flag and the stall margin.
      arrival covariance does not hold (real: 0.31 m/s against a median 0.05 m/s of its own).
      The outputs above take the estimator's covariance and add the floor across the flight
      path only: along it the same error is the pitot scale's (gamma_std_floor), not twice;
+   - the lasting gust (``Settings.gust_mean_tau``, gust_mean.py): airspeed, alpha_aero and
+     alpha_wind each take in quadrature the mean over that time of their difference from the
+     same output with the gust set to zero; the total wind takes the airspeed's along body x
+     and Va times alpha_aero's along body z. A gust that does not average out is what a wrong
+     pitot scale or lift line looks like inside a window (strong turbulence: the module);
    - stall margin = alpha_aero - stall_alpha (rad; negative below the stall angle), the
      standard deviation of alpha_aero; ``stall_warning`` when alpha's 2-sigma upper bound
      passes the stall angle.
@@ -66,7 +71,8 @@ is valid and the total wind's largest horizontal standard deviation (``horizonta
 most ``Settings.wind_valid_std`` (0.5 m/s). The same unseen lateral gust (at least sigma_v
 along body y; sigma_v = 0.138 W6 at 100 m) keeps it down in turbulence above about W6 = 3.5
 m/s: there the gust part of the total wind is not known to 0.5 m/s, and along the wings not
-better than doing nothing. The steady wind is not flagged by it.
+better than doing nothing. The steady wind is not flagged by it. ``alpha_valid``: the estimate is valid and alpha_aero's
+standard deviation is at most ``Settings.alpha_valid_std`` (2 deg).
 
 Divergence: the estimator never publishes a non-finite estimate, and it starts again from its
 prior (a fresh estimator, ``resets`` counted, ``reset_reason`` said) when its estimate is not
@@ -88,6 +94,7 @@ import numpy as np
 
 from .circle_fit import CircleFit, disagreement_covariance
 from .estimators import make_estimator
+from .gust_mean import GustMean, gust_offsets
 from .model import evaluate
 from .pitot_monitor import PitotMonitor
 from .samples import (COLUMNS, Estimate, Sample, input_vector, measurement_vector, model_sample, rotation_nb,
@@ -97,7 +104,8 @@ from .settings import Settings
 WIND_STD_COLUMNS = ("wind_n_std", "wind_e_std", "wind_d_std")  # the total wind's (NED, m/s)
 # the outputs' columns in the order they were added (older estimate CSVs end after a group)
 OUTPUT_COLUMN_GROUPS = (("airspeed_std", "alpha_aero_std", "alpha_wind_std", "beta_std", "pitot_fault", "beta_valid",
-                         "stall_margin", "stall_margin_std", "stall_warning"), WIND_STD_COLUMNS, ("wind_valid",))
+                         "stall_margin", "stall_margin_std", "stall_warning"), WIND_STD_COLUMNS, ("wind_valid",),
+                        ("alpha_valid",))
 OUTPUT_COLUMNS = sum(OUTPUT_COLUMN_GROUPS, ())
 ALL_COLUMNS = COLUMNS + OUTPUT_COLUMNS  # an estimate row then its outputs (AirData.full_row)
 
@@ -117,12 +125,14 @@ class AirData:
     stall_margin_std: float  # rad
     stall_warning: bool
     wind_valid: bool  # the total wind: valid and its horizontal standard deviation <= wind_valid_std
+    alpha_valid: bool  # valid and alpha_aero's standard deviation <= alpha_valid_std
 
     def row(self) -> list[float]:
         """The values of OUTPUT_COLUMNS."""
         return [self.airspeed_std, self.alpha_aero_std, self.alpha_wind_std, self.beta_std,
                 float(self.pitot_fault), float(self.beta_valid), self.stall_margin, self.stall_margin_std,
-                float(self.stall_warning), *np.sqrt(np.diag(self.wind_cov)), float(self.wind_valid)]
+                float(self.stall_warning), *np.sqrt(np.diag(self.wind_cov)), float(self.wind_valid),
+                float(self.alpha_valid)]
 
     def full_row(self) -> list[float]:
         """The values of ALL_COLUMNS."""
@@ -168,8 +178,11 @@ def horizontal_std(cov: np.ndarray) -> float:
     return math.sqrt(max(float(np.linalg.eigvalsh(np.asarray(cov, float)[:2, :2])[-1]), 0.0))
 
 
-def output_uncertainty(e: Estimate, sample: Sample, s: Settings) -> dict[str, float]:
-    """First-order standard deviations of airspeed, both alphas and beta (module docstring)."""
+def output_uncertainty(e: Estimate, sample: Sample, s: Settings, lasting: np.ndarray | None = None) -> dict[str, float]:
+    """First-order standard deviations of airspeed, both alphas and beta (module docstring);
+    ``lasting``: the lasting gust offsets (d_Va m/s, d_alpha_aero rad, d_alpha_wind rad) of
+    gust_mean.py, added in quadrature (None: none)."""
+    d_va, d_alpha_aero, d_alpha_wind = (0.0, 0.0, 0.0) if lasting is None else (float(v) for v in lasting)
     sample = with_imu_pitch_offset(sample, s.imu_pitch_offset)  # the airframe's attitude
     C_w = wind_covariance(e.cov)
     sd_gnss2 = float(np.mean(s.W[3:6]))  # the tuning's GNSS velocity variance (input noise, eq. 59)
@@ -187,6 +200,8 @@ def output_uncertainty(e: Estimate, sample: Sample, s: Settings) -> dict[str, fl
     C_beta[1, 1] = max(C_beta[1, 1], sigma_v ** 2 + sd_gnss2) + lateral  # + the unobserved lateral gust
     g_va = vr_b / Va
     var_va = float(g_va @ C_b @ g_va) + (Va * s.gamma_std_floor) ** 2  # + the pitot scale's unseen error
+    var_va_aero = var_va  # alpha_aero's Va term: without d_va, which d_alpha_aero already holds
+    var_va += d_va ** 2
     # beta = asin(v_y / Va): d beta = (e_y - sin(beta) g_va) / (Va cos(beta)) . d v_r
     sb = max(-0.99, min(0.99, vr_b[1] / Va))
     g_b = (np.array([0.0, 1.0, 0.0]) - sb * g_va) / (Va * math.sqrt(1.0 - sb * sb))
@@ -195,24 +210,25 @@ def output_uncertainty(e: Estimate, sample: Sample, s: Settings) -> dict[str, fl
     # alpha = atan2(w, u): d alpha = (u dw - w du) / (u^2 + w^2)
     uw2 = max(vr_b[0] ** 2 + vr_b[2] ** 2, 1.0)
     g_a = np.array([-vr_b[2], 0.0, vr_b[0]]) / uw2
-    var_alpha_wind = float(g_a @ C_b @ g_a) + (ub * roll_sd / Va) ** 2
+    var_alpha_wind = float(g_a @ C_b @ g_a) + (ub * roll_sd / Va) ** 2 + d_alpha_wind ** 2
     # alpha_aero = (-f_z / Va^2 - K C_L0) / K C_Lalpha
     k0, ka = float(e.p[3]), max(float(e.p[4]), 1e-4)
     Vm = max(e.airspeed, 1.0)
     d_fz = -1.0 / (Vm ** 2 * ka)
-    d_va = 2.0 * sample.fz / (Vm ** 3 * ka)
+    dalpha_dva = 2.0 * sample.fz / (Vm ** 3 * ka)
     d_k = np.array([-1.0 / ka, -(-sample.fz / Vm ** 2 - k0) / ka])
     C_k = e.cov[6:8, 6:8]
-    var_alpha_aero = (d_fz ** 2 * s.R_normal[0] + d_va ** 2 * var_va + float(d_k @ C_k @ d_k)
-                      + s.alpha_aero_std_floor ** 2)  # + the lift line's unseen offset
+    var_alpha_aero = (d_fz ** 2 * s.R_normal[0] + dalpha_dva ** 2 * var_va_aero + float(d_k @ C_k @ d_k)
+                      + s.alpha_aero_std_floor ** 2 + d_alpha_aero ** 2)  # + the lift line's unseen offset
     # the total wind as published: C_w with, in body axes, what no covariance of the model holds
     # (as for the outputs above): the unobserved lateral gust (at least sigma_v^2 along body y),
     # the pitot scale's error along body x (Va gamma_std_floor) and the lift line's offset along
-    # body z (Va alpha_aero_std_floor: an alpha offset is a vertical-gust offset)
+    # body z (Va alpha_aero_std_floor: an alpha offset is a vertical-gust offset); and the
+    # lasting gust's offsets along the same axes
     C_wb = C_wb.copy()
-    C_wb[0, 0] += (Va * s.gamma_std_floor) ** 2
+    C_wb[0, 0] += (Va * s.gamma_std_floor) ** 2 + d_va ** 2
     C_wb[1, 1] = max(C_wb[1, 1], sigma_v ** 2) + lateral
-    C_wb[2, 2] += (Va * s.alpha_aero_std_floor) ** 2
+    C_wb[2, 2] += (Va * s.alpha_aero_std_floor) ** 2 + (Va * d_alpha_aero) ** 2
     wind_cov = R.T @ C_wb @ R
     return {"airspeed": math.sqrt(var_va), "beta": math.sqrt(var_beta), "alpha_wind": math.sqrt(var_alpha_wind),
             "alpha_aero": math.sqrt(var_alpha_aero), "wind_cov": 0.5 * (wind_cov + wind_cov.T)}
@@ -237,6 +253,8 @@ class AirDataEstimator:
         self.circle = CircleFit(settings.cross_check_span, settings.dt) if settings.cross_check_span > 0.0 else None
         self.circle_fit = None  # the newest CircleFitResult (fitted every CROSS_CHECK_EVERY s)
         self.cross_check_distance = math.nan  # m/s, |fit - estimate| of the steady wind (NaN: no fit)
+        self.gust_mean = GustMean(settings.gust_mean_tau, settings.dt) if settings.gust_mean_tau > 0.0 else None
+        self.lasting = np.zeros(3)  # the newest lasting gust offsets (gust_mean.py; zeros: off or none yet)
 
     def misfit(self, e: Estimate, sample: Sample) -> float:
         """d of the module docstring at the newest sample."""
@@ -253,6 +271,9 @@ class AirDataEstimator:
         self.resets += 1
         self.reset_reason = why
         self._misfit, self._misfit_time = math.nan, 0.0
+        if self.gust_mean is not None:
+            self.gust_mean.reset()
+        self.lasting = np.zeros(3)
 
     def _diverged(self, e: Estimate, sample: Sample) -> str:
         """Why the estimator must start again, or ''."""
@@ -313,7 +334,9 @@ class AirDataEstimator:
             e = self.core.step(core_sample)  # the fresh prior's first (invalid) estimate: finite
         self.last = e
         e = self._cross_checked(e, sample, fault)
-        sd = output_uncertainty(e, sample, s)
+        if self.gust_mean is not None and e.valid:
+            self.lasting = self.gust_mean.update(gust_offsets(e, sample, s))
+        sd = output_uncertainty(e, sample, s, self.lasting)
         e = with_steady_wind_floor(e, s.wind_s_std_floor)  # as published (after the outputs: no double count)
         margin = e.alpha_aero - s.stall_alpha
         return AirData(
@@ -322,4 +345,5 @@ class AirDataEstimator:
             beta_valid=bool(e.valid and sd["beta"] <= s.beta_valid_std),
             stall_margin=margin, stall_margin_std=sd["alpha_aero"],
             stall_warning=bool(e.valid and margin + 2.0 * sd["alpha_aero"] > 0.0),
-            wind_valid=bool(e.valid and horizontal_std(sd["wind_cov"]) <= s.wind_valid_std))
+            wind_valid=bool(e.valid and horizontal_std(sd["wind_cov"]) <= s.wind_valid_std),
+            alpha_valid=bool(e.valid and sd["alpha_aero"] <= s.alpha_valid_std))

@@ -37,7 +37,7 @@ the default, or ``profile:=mavros``; any ``<role>_topic``/``<role>_type`` given 
 | altitude | geometry_msgs/PointStamped (``point.z``) or std_msgs/Float64 (no header: stamped on arrival) |
 
 The estimator is ``air_data.AirDataEstimator``: the MHE or EKF behind the pitot monitor,
-with the outputs' standard deviations, ``beta_valid`` and the stall margin. A pitot without
+with the outputs' standard deviations, ``beta_valid``, ``alpha_valid`` and the stall margin. A pitot without
 messages for ``pitot_timeout`` seconds does not stop the estimator: its samples then go
 without the pitot (``pitot_fault``); a pitot that is only late is waited for.
 
@@ -437,7 +437,8 @@ class EstimatorNode(Node):
         air.wind_steady_covariance = cov_enu(P[3:6, 3:6])
         air.wind_turbulent_covariance = cov_enu(P[0:3, 0:3])
         air.wind_covariance = cov_enu(out.wind_cov)
-        air.airspeed_valid = air.alpha_valid = bool(est.valid)
+        air.airspeed_valid = bool(est.valid)
+        air.alpha_valid = out.alpha_valid  # falls where alpha_aero's std exceeds alpha_valid_std (air_data.py)
         air.wind_valid = out.wind_valid  # the total wind's horizontal std within wind_valid_std (air_data.py)
         air.beta_valid = out.beta_valid  # falls where the lateral wind is not observable (air_data.py)
         air.pitot_fault = out.pitot_fault

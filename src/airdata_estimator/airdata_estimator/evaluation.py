@@ -10,8 +10,9 @@ is scored too (``wind_s_*_mps``, beside no wind), in the results only: the table
 Where the estimate has standard deviations (air_data.OUTPUT_COLUMNS, the steady wind's),
 the coverage of the 2-sigma band is the share of evaluated ticks whose error is within
 2 standard deviations (about 95 % if the standard deviation is right). Sideslip is also
-scored on the ticks flagged ``beta_valid`` only, against the baseline on the same ticks, and
-the total wind's north and east components on the ticks flagged ``wind_valid``.
+scored on the ticks flagged ``beta_valid`` only, against the baseline on the same ticks, both
+alphas on the ticks flagged ``alpha_valid``, and the total wind's north and east components on
+the ticks flagged ``wind_valid``.
 With a ``pitot_fault`` column and the log's ``true_pitot`` (what a healthy pitot would read),
 pitot faults are scored: a fault is visible from the first second in which the reading
 (mean over 1 s) is off the healthy reading by more than ``VISIBLE_MPS`` or missing; detection
@@ -86,12 +87,13 @@ class Evaluation:
     beta_valid: dict[str, float] = dataclasses.field(default_factory=dict)
     pitot_fault: dict[str, float | None] = dataclasses.field(default_factory=dict)
     wind_valid: dict[str, float] = dataclasses.field(default_factory=dict)
+    alpha_valid: dict[str, float] = dataclasses.field(default_factory=dict)
 
     def as_json(self) -> dict:
         return {"skip_s": self.skip_s, "rmse": self.rmse, "baselines": self.baselines,
                 "coefficients": self.coefficients, "ticks_evaluated": self.n_ticks,
                 "coverage_2sigma": self.coverage, "beta_valid": self.beta_valid, "pitot_fault": self.pitot_fault,
-                "wind_valid": self.wind_valid}
+                "wind_valid": self.wind_valid, "alpha_valid": self.alpha_valid}
 
 
 def _on_flagged(flag: np.ndarray, keep: np.ndarray, err: dict, base: dict, names: dict[str, str]) -> dict[str, float]:
@@ -164,6 +166,9 @@ def evaluate(est: dict[str, np.ndarray], truth: dict[str, np.ndarray], skip_s: f
     beta_valid = _on_flagged(est["beta_valid"], keep, err, base, {"beta_deg": "deg"}) if "beta_valid" in est else {}
     wind_valid = (_on_flagged(est["wind_valid"], keep, err, base, {"wind_n_mps": "n_mps", "wind_e_mps": "e_mps"})
                   if "wind_valid" in est else {})
+    alpha_valid = (_on_flagged(est["alpha_valid"], keep, err, base, {"alpha_aero_deg": "aero_deg",
+                                                                     "alpha_wind_deg": "wind_deg"})
+                   if "alpha_valid" in est else {})
     if "true_pitot" in tr:
         ur = tr["true_airspeed"] * np.cos(tr["true_alpha"]) * np.cos(tr["true_beta"])
         healthy = keep & (np.abs(tr["pitot"] - tr["true_pitot"]) < VISIBLE_MPS)
@@ -177,7 +182,7 @@ def evaluate(est: dict[str, np.ndarray], truth: dict[str, np.ndarray], skip_s: f
     series = {"t": t, **{f"err_{k}": v for k, v in err.items()}, "wind_err_body": body_err.reshape(-1, 3),
               **{k: est[k] for k in ("kcl0", "kclalpha", "gamma", "kcl0_std", "kclalpha_std", "gamma_std")}}
     return Evaluation(skip_s, rmse, baselines, coefficients, int(keep.sum()), series, coverage, beta_valid,
-                      pitot_fault, wind_valid)
+                      pitot_fault, wind_valid, alpha_valid)
 
 
 def _pitot_fault_scores(t, est, tr, err, fault_at: float | None = None) -> dict[str, float | None]:
@@ -226,19 +231,13 @@ def format_table(ev: Evaluation, label: str = "estimate") -> str:
     if ev.coverage:
         lines.append("coverage of the 2-sigma band (share of ticks within 2 std; ~0.95 if the std is right): "
                      + ", ".join(f"{k} {v:.2f}" for k, v in ev.coverage.items()))
-    if ev.beta_valid:
-        b = ev.beta_valid
-        verdict = "beats" if b["rmse_valid_deg"] < b["baseline_valid_deg"] else "LOSES to"
-        score = (f"there beta RMSE {b['rmse_valid_deg']:.3f} deg against the baseline's {b['baseline_valid_deg']:.3f} "
-                 f"({verdict} doing nothing)" if b["share_valid"] > 0.0 else "no tick to score")
-        lines.append(f"beta_valid on {100 * b['share_valid']:.0f} % of the ticks; {score}")
-    if ev.wind_valid:
-        w = ev.wind_valid
-        parts = [f"{a} {w[f'rmse_valid_{a}_mps']:.3f} m/s against {w[f'baseline_valid_{a}_mps']:.3f} ("
-                 f"{'beats' if w[f'rmse_valid_{a}_mps'] < w[f'baseline_valid_{a}_mps'] else 'LOSES to'} doing nothing)"
-                 for a in "ne"] if w["share_valid"] > 0.0 else ["no tick to score"]
-        lines.append(f"wind_valid on {100 * w['share_valid']:.0f} % of the ticks; there the total wind RMSE "
-                     + ", ".join(parts))
+    for flag, scores, what, parts in (("beta_valid", ev.beta_valid, "beta", (("", "deg", "deg"),)),
+                                      ("alpha_valid", ev.alpha_valid, "alpha",
+                                       (("alpha_aero ", "aero_deg", "deg"), ("alpha_wind ", "wind_deg", "deg"))),
+                                      ("wind_valid", ev.wind_valid, "the total wind",
+                                       (("n ", "n_mps", "m/s"), ("e ", "e_mps", "m/s")))):
+        if scores:
+            lines.append(_flagged_line(flag, scores, what, parts))
     if ev.pitot_fault:
         f = ev.pitot_fault
         rmse = f["airspeed_rmse_during_fault_mps"]
@@ -262,6 +261,21 @@ def format_table(ev: Evaluation, label: str = "estimate") -> str:
                      + (f" (effective truth u_r / healthy reading {c['gamma_effective_truth']:.4f})"
                         if "gamma_effective_truth" in c else ""))
     return "\n".join(lines)
+
+
+def _flagged_line(flag: str, scores: dict[str, float], what: str, parts) -> str:
+    """'<flag> on N % of the ticks; there <what> RMSE <label>r <unit> against the baseline's b
+    (beats / LOSES to doing nothing), ...' from _on_flagged's scores; ``parts``: (label, key
+    suffix, unit) per quantity."""
+    head = f"{flag} on {100 * scores['share_valid']:.0f} % of the ticks; "
+    if not scores["share_valid"] > 0.0:
+        return head + "no tick to score"
+    items = []
+    for label, suffix, unit in parts:
+        r, b = scores[f"rmse_valid_{suffix}"], scores[f"baseline_valid_{suffix}"]
+        items.append(f"{label}{r:.3f} {unit} against the baseline's {b:.3f} "
+                     f"({'beats' if r < b else 'LOSES to'} doing nothing)")
+    return head + f"there {what} RMSE " + ", ".join(items)
 
 
 def _delay_words(delay: float) -> str:

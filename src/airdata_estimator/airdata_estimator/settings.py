@@ -107,6 +107,12 @@ class Settings:
     # not separate them), which stays for a whole flight and differs from flight to flight.
     # Added in quadrature to alpha_aero's standard deviation (and the stall margin's). 0: off.
     alpha_aero_std_floor: float = 0.0
+    # Lasting gust (gust_mean.py), s: each output's standard deviation takes in quadrature the
+    # mean over this time of what it owes to the estimated gust (the output minus the same with
+    # the steady wind alone): a lasting gust, which the turbulence model does not have, is what
+    # a wrong pitot scale (airspeed) or lift line (alpha) looks like inside a window. Also along
+    # body x and z of the total wind's covariance. The estimate is unchanged. 0: off.
+    gust_mean_tau: float = 0.0
     # Horizontal standard deviation of the steady wind that the covariance cannot see, m/s
     # (air_data.py): the long-period part of the gust and the mean AHRS heading error, which
     # the steady wind absorbs over the estimator's memory and which differ from flight to
@@ -126,6 +132,7 @@ class Settings:
     # learnt on a wrong airspeed), relaxing to 1 over pitot_bias_tau once it agrees. 1: off.
     cross_check_fault_factor: float = 1.0
     beta_valid_std: float = 0.0349  # rad (2 deg): beta_valid falls above this standard deviation
+    alpha_valid_std: float = 0.0349  # rad (2 deg): alpha_valid falls above alpha_aero's standard deviation
     # m/s: wind_valid falls when the total wind's horizontal standard deviation (its largest, in
     # any direction) exceeds this: mostly the lateral gust no sensor sees (air_data.py). 0.5 m/s
     # is the accuracy the realistic-sensors issue asks of the horizontal wind.
@@ -222,11 +229,13 @@ class Settings:
             raise SettingsError("'cross_check_span' must be in [0, 3600] s and 'cross_check_fit_error' non-negative")
         if not self.cross_check_fault_factor >= 1.0:
             raise SettingsError("'cross_check_fault_factor' must be at least 1")
+        if not self.gust_mean_tau >= 0.0:
+            raise SettingsError("'gust_mean_tau' must be non-negative (0: off)")
         if not 0.0 <= self.wind_s_std_floor < 10.0:
             raise SettingsError("'wind_s_std_floor' must be in [0, 10) m/s")
         if any(not v >= 0.0 for v in self.attitude_std):
             raise SettingsError("'attitude_std' must be non-negative")
-        for name in ("beta_valid_std", "wind_valid_std", "pitot_fault_threshold", "pitot_fault_tau", "pitot_bias_tau",
+        for name in ("beta_valid_std", "alpha_valid_std", "wind_valid_std", "pitot_fault_threshold", "pitot_fault_tau", "pitot_bias_tau",
                      "pitot_clear_time", "pitot_frozen_window", "pitot_frozen_min_motion"):
             if not getattr(self, name) > 0.0:
                 raise SettingsError(f"'{name}' must be positive")

@@ -328,6 +328,41 @@ def test_the_lift_line_floor_widens_alpha_aero_and_the_stall_margin_only():
     assert load_settings("real").alpha_aero_std_floor == 0.0075 and load_settings("paper").alpha_aero_std_floor == 0.0
 
 
+def test_the_lasting_gust_widens_each_output_by_its_own_offset():
+    """output_uncertainty's ``lasting`` (gust_mean.py): d_Va^2 on the airspeed's variance and
+    along body x of the total wind's, d_alpha_aero^2 on alpha_aero's and (Va d_alpha_aero)^2
+    along body z, d_alpha_wind^2 on alpha_wind's; alpha_aero's Va term does not take d_Va
+    (d_alpha_aero holds it), beta sees none of them."""
+    e, sample = _estimate(0.0), _sample(0.0)
+    s = load_settings("default")
+    base = output_uncertainty(e, sample, s)
+    same = output_uncertainty(e, sample, s, np.zeros(3))
+    assert all(np.array_equal(same[k], base[k]) for k in base)
+    wide = output_uncertainty(e, sample, s, np.array([0.5, 0.02, 0.01]))
+    assert wide["airspeed"] ** 2 - base["airspeed"] ** 2 == pytest.approx(0.25, rel=1e-9)
+    assert wide["alpha_aero"] ** 2 - base["alpha_aero"] ** 2 == pytest.approx(0.02 ** 2, rel=1e-9)
+    assert wide["alpha_wind"] ** 2 - base["alpha_wind"] ** 2 == pytest.approx(0.01 ** 2, rel=1e-9)
+    assert wide["beta"] == base["beta"]
+    R = rotation_nb(*sample.euler)
+    extra = R @ (wide["wind_cov"] - base["wind_cov"]) @ R.T  # body axes
+    assert np.diag(extra) == pytest.approx([0.25, 0.0, (e.airspeed * 0.02) ** 2], abs=1e-12)
+    assert load_settings("real").gust_mean_tau == 60.0 and load_settings("default").gust_mean_tau == 0.0
+
+
+def test_alpha_valid_falls_where_alpha_aeros_std_exceeds_alpha_valid_std():
+    """alpha_valid: a valid estimate with alpha_aero's standard deviation within alpha_valid_std
+    (2 deg); its column in the estimate row."""
+    from airdata_estimator.air_data import OUTPUT_COLUMNS
+    for limit, expected in ((0.0349, True), (1e-4, False)):
+        air = AirDataEstimator("mhe", load_settings("default", alpha_valid_std=limit))
+        outs = [air.step(_sample(0.1 * k)) for k in range(30)]
+        assert not outs[0].estimate.valid and not outs[0].alpha_valid
+        last = outs[-1]
+        assert last.estimate.valid and last.alpha_valid == expected
+        assert (last.alpha_aero_std <= limit) == expected
+        assert last.row()[OUTPUT_COLUMNS.index("alpha_valid")] == float(expected)
+
+
 def test_the_steady_wind_floor_widens_the_steady_wind_and_what_crosses_the_flight_path():
     """wind_s_std_floor: floor^2 on the published steady wind's north and east variances (not
     down, not the core's own); in the outputs across the flight path only, on top of the
@@ -393,7 +428,9 @@ def test_the_published_wind_covariance_holds_the_unseen_errors_in_body_axes():
     # and the estimate CSV's wind_*_std are its diagonal's square roots
     air = AirDataEstimator("mhe", s)
     out = air.step(_sample(0.0))
-    assert out.row()[-4:-1] == pytest.approx(np.sqrt(np.diag(out.wind_cov)).tolist())
+    from airdata_estimator.air_data import OUTPUT_COLUMNS, WIND_STD_COLUMNS
+    i = OUTPUT_COLUMNS.index(WIND_STD_COLUMNS[0])
+    assert out.row()[i:i + 3] == pytest.approx(np.sqrt(np.diag(out.wind_cov)).tolist())
 
 
 def test_horizontal_std_is_the_largest_in_any_direction():
@@ -409,14 +446,14 @@ def test_wind_valid_falls_where_the_lateral_gust_is_not_known_to_wind_valid_std(
     """wind_valid: a valid estimate whose total wind has a horizontal standard deviation within
     wind_valid_std (0.5 m/s). In W6 = 6 m/s turbulence the unseen lateral gust alone (sigma_v
     0.83 m/s at 100 m) keeps it down; at W6 = 1 (0.14 m/s) it rises once the estimate is valid."""
-    from airdata_estimator.air_data import horizontal_std
+    from airdata_estimator.air_data import OUTPUT_COLUMNS, horizontal_std
     s = load_settings("default", turbulence_w6=w6)
     assert s.wind_valid_std == 0.5
     air = AirDataEstimator("mhe", s)
     outs = [air.step(_sample(0.1 * k)) for k in range(40)]
     for out in outs:
         assert out.wind_valid == (out.estimate.valid and horizontal_std(out.wind_cov) <= 0.5)
-        assert out.row()[-1] == float(out.wind_valid)
+        assert out.row()[OUTPUT_COLUMNS.index("wind_valid")] == float(out.wind_valid)
     assert not outs[0].estimate.valid and not outs[0].wind_valid
     assert outs[-1].estimate.valid and outs[-1].wind_valid == valid
 

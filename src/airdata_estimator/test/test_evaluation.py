@@ -35,7 +35,7 @@ def test_the_total_wind_is_scored_on_the_wind_valid_ticks_beside_the_baseline_th
     # the north gust estimate with 0.8 m/s noise on a 0.6 m/s gust loses to zero, east beats it
     text = format_table(ev)
     assert "wind_valid on 33 % of the ticks; there the total wind RMSE n 0.7" in text
-    assert "(LOSES to doing nothing), e 0.100 m/s against 6.000 (beats doing nothing)" in text
+    assert "(LOSES to doing nothing), e 0.100 m/s against the baseline's 6.000 (beats doing nothing)" in text
     assert ev.as_json()["wind_valid"] == w
 
 
@@ -60,6 +60,27 @@ def test_the_steady_wind_is_scored_beside_no_wind_where_the_truth_has_it():
     assert "steady wind against the simulator's: n 0.300 m/s (no wind 0.000), e 0.400 m/s (no wind 6.000)" in text
     del truth["true_wind_s_n"], truth["true_wind_s_e"], truth["true_wind_s_d"]
     assert "wind_s_n_mps" not in evaluate(est, truth).rmse
+
+
+def test_both_alphas_are_scored_on_the_alpha_valid_ticks_beside_the_baseline_there():
+    est, truth = _series()
+    n = est["t"].size
+    # the baseline (pitch - flight-path angle) is exact here; alpha_aero is 2 deg off on the
+    # first half, exact on the second, which alone is flagged valid
+    est["alpha_aero"] = 0.05 + np.where(np.arange(n) < n // 2, np.radians(2.0), 0.0)
+    est["alpha_valid"] = (np.arange(n) >= n // 2).astype(float)
+    ev = evaluate(est, truth, skip_s=100.0)
+    a = ev.alpha_valid
+    keep = est["t"] >= 100.0 - 1e-9
+    assert a["share_valid"] == pytest.approx((keep & (est["alpha_valid"] > 0.5)).sum() / keep.sum())
+    assert a["rmse_valid_aero_deg"] == pytest.approx(0.0, abs=1e-9)
+    assert a["baseline_valid_aero_deg"] == pytest.approx(0.0, abs=1e-9)
+    assert ev.rmse["alpha_aero_deg"] == pytest.approx(1.0)  # every tick: 2 deg on a quarter of them
+    text = format_table(ev)
+    assert "alpha_valid on 75 % of the ticks; there alpha RMSE alpha_aero 0.000 deg against the baseline's 0.000" in text
+    assert ev.as_json()["alpha_valid"] == a
+    del est["alpha_valid"]
+    assert evaluate(est, truth).alpha_valid == {}
 
 
 def test_beta_valid_on_no_tick_says_so_instead_of_a_verdict_on_nan():

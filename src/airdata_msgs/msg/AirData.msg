@@ -41,7 +41,9 @@ float64[9] wind_turbulent_covariance
 # consumers should then not act on it. beta_valid and wind_valid fall where the lateral gust
 # no sensor sees makes beta's standard deviation exceed the estimator's beta_valid_std (2 deg)
 # or the total wind's horizontal one exceed wind_valid_std (0.5 m/s); wind_steady is not
-# covered by wind_valid.
+# covered by wind_valid. alpha_valid falls where alpha_aero's standard deviation exceeds
+# alpha_valid_std (2 deg): in strong turbulence, where the estimate owes a lasting part of
+# alpha to a gust (estimator setting gust_mean_tau), the lift line may be that far off.
 bool airspeed_valid
 bool alpha_valid
 bool beta_valid

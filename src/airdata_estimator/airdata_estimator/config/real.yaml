@@ -106,6 +106,14 @@ gamma_std_floor: 0.015
 # used for gamma, the smallest floor reaching 90 %, would give 0.1 deg: 0.904, with two
 # flights at 0.66-0.70; the RMS of the offsets is what the standard deviation should hold.)
 alpha_aero_std_floor: 0.0075
+# The lasting gust (settings.py, gust_mean.py), s: 60, the pitot monitor's long-term time
+# scale (pitot_bias_tau), not chosen on flights. Why (2026-12-18): in W6 = 10-12 m/s the
+# strong-wind start teaches a wrong gamma and lift line (K*C_Lalpha at half or twice its
+# value, their covariance saying 0.4 %), alpha_aero is 2-5 deg off as a per-flight offset
+# and its 2-sigma band covered on 2 of 9 such flights, the airspeed's on 1 of 9, unflagged.
+# The part of each output the estimate owes to a gust that does not average out is the size
+# of that error (docs/realistic-sensors-notes.md, "The lasting gust").
+gust_mean_tau: 60.0
 # The steady wind's horizontal error the covariance does not see (settings.py), m/s: on the
 # same training flights the steady wind's error has a per-flight mean of -0.62..+0.67 m/s
 # (north RMS 0.30, east 0.31: the gust's long-period part and the mean AHRS heading error,

@@ -1,0 +1,72 @@
+"""gust_mean.py: the lasting gust's mean and offsets against analytic values."""
+import math
+
+import numpy as np
+import pytest
+
+from airdata_estimator.air_data import AirDataEstimator
+from airdata_estimator.gust_mean import GustMean, gust_offsets
+from airdata_estimator.samples import Estimate, Sample, SolverInfo
+from airdata_estimator.settings import load_settings
+
+OK = SolverInfo("test", True, "ok", 1, 0.0, 0.0)
+
+
+def test_the_mean_is_the_running_mean_until_tau_then_first_order():
+    m = GustMean(tau=2.0, dt=0.1)  # 20 ticks
+    values = np.arange(1.0, 21.0)
+    for v in values:
+        out = m.update(np.array([v, -v, 0.0]))
+    assert out == pytest.approx([values.mean(), -values.mean(), 0.0])
+    for _ in range(30):  # then a = dt / tau = 0.05 toward a constant
+        out = m.update(np.zeros(3))
+    assert out[0] == pytest.approx(values.mean() * 0.95 ** 30)
+    out[0] = 99.0
+    assert m.mean[0] != 99.0  # update returns a copy
+    m.reset()
+    assert m.update(np.array([3.0, 2.0, 1.0])) == pytest.approx([3.0, 2.0, 1.0])
+    with pytest.raises(ValueError):
+        GustMean(0.0, 0.1)
+
+
+def _level_north(gust, wind=(0.0, 0.0, 0.0), va=18.0):
+    """Level flight north at pitch 0 through steady ``wind`` (NED) and turbulence ``gust``
+    (NED), the ground velocity such that the steady wind alone gives airspeed ``va``."""
+    v = np.array([va, 0.0, 0.0]) + np.asarray(wind, float)
+    p = np.array([*wind, 0.0118, 0.549, 1.1])
+    e = Estimate(0.0, np.asarray(gust, float), p, np.eye(9) * 1e-4, 0.0, 0.0, 0.0, 0.0, True, OK)
+    fz = -va ** 2 * (0.0118 + 0.549 * 0.02)  # the lift of alpha = 0.02 rad at va
+    return e, Sample(0.0, fz, 0.0, tuple(v), (0.0, 0.0, 0.0), va / 1.1, 100.0)
+
+
+def test_offsets_are_each_output_minus_its_value_with_the_steady_wind_alone():
+    s = load_settings("default")
+    e, sample = _level_north((0.0, 0.0, 0.0), wind=(-3.0, 2.0, 0.0))
+    d = gust_offsets(e, sample, s)
+    assert d[0] == pytest.approx(0.0, abs=1e-12) and d[2] == pytest.approx(0.0, abs=1e-12)
+    assert d[1] == pytest.approx(0.02, abs=1e-9)  # alpha_aero from f_z, the wind-triangle alpha 0
+    e, sample = _level_north((-2.0, 0.0, 1.5))  # a 2 m/s head gust (air moving south), 1.5 m/s down
+    d = gust_offsets(e, sample, s)
+    assert d[0] == pytest.approx(math.hypot(20.0, 1.5) - 18.0, rel=1e-9)
+    # v_r = (20, 0, -1.5) in body axes: alpha_wind = atan2(-1.5, 20); with the steady wind alone 0
+    assert d[2] == pytest.approx(math.atan2(-1.5, 20.0), rel=1e-9)
+
+
+def test_the_estimate_is_unchanged_and_only_the_standard_deviations_grow():
+    """Two AirDataEstimators, gust_mean_tau off and on, on the same samples: the same estimates;
+    the airspeed's variance larger by the lasting d_Va^2 exactly."""
+    def sample(k):
+        t = 0.1 * k
+        gust = 0.8 * math.sin(0.3 * t) + 0.5  # a gust along the flight path with a lasting part
+        va = 18.0 + gust
+        return Sample(t, -va ** 2 * (0.0118 + 0.549 * 0.03), 0.0, (18.0, 0.0, 0.0), (0.0, 0.03, 0.0),
+                      va * math.cos(0.03) / 1.1, 100.0)
+    off = AirDataEstimator("mhe", load_settings("default"))
+    on = AirDataEstimator("mhe", load_settings("default", gust_mean_tau=5.0))
+    for k in range(80):
+        a, b = off.step(sample(k)), on.step(sample(k))
+        assert a.estimate.row() == b.estimate.row()
+    assert b.estimate.valid and np.all(on.lasting != 0.0)
+    assert b.airspeed_std ** 2 - a.airspeed_std ** 2 == pytest.approx(on.lasting[0] ** 2, rel=1e-9)
+    assert b.alpha_aero_std ** 2 - a.alpha_aero_std ** 2 == pytest.approx(on.lasting[1] ** 2, rel=1e-9)
+    assert np.all(off.lasting == 0.0)
