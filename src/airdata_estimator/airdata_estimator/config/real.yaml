@@ -53,7 +53,23 @@ excitation_yaw_range: 0.1745
 x0: [0.0, 0.0, 0.0]
 p0: [0.0, 0.0, 0.0, 0.01, 0.0, 1.0]
 P0: [1.0e-5, 1.0e-5, 1.0e-5, 1.0e-2, 1.0e-2, 1.0e-5, 1.0e-5, 3.0e-3, 1.0e-2]   # eq. 55 with gamma free (sigma 0.1)
-Q: [1.0e-1, 1.0e-1, 1.0e-1, 1.0e-7, 1.0e-7, 1.0e-13, 1.0e-13, 1.0e-21, 1.0e-10]
+# The lift line may drift (2026-12-18): Q of K*C_L0 1e-10 and of K*C_Lalpha 1e-7 per tick (the
+# paper's 1e-13 and 1e-21 make them constants), i.e. a standard deviation growing by 0.0019
+# and 0.06 an hour. Why: the paper's flight starts straight, where the steady wind along
+# the track trades with gamma and the lift line (with the prior's wind of 0 a 10 m/s
+# tailwind became gamma 1.7 and K*C_Lalpha 0.02 of 0.549, its standard deviation 0.001),
+# and with constants the data after the first turns took the rest of the flight to undo it:
+# alpha_aero 2-5 deg off for 600 s in 10-12 m/s of wind. Chosen among the paper's, 1e-11 /
+# 1e-8, 1e-10 / 1e-7 and 1e-9 / 1e-6 on training flights (realistic seeds 20-29 in 6 m/s,
+# 80-87 in 8-12 m/s, and 50, 57, 61, 62, 73 in 10-12 m/s with W6 = the wind), alpha_aero
+# RMSE after 100 s, mean: 6 m/s 0.46 -> 0.51 deg (the cost: the lift line wanders with the
+# K*C_L0 / mean vertical gust trade), 8-12 m/s 1.46 -> 0.88, strong 2.30 -> 0.90; airspeed
+# unchanged or better. Never chosen on (docs/realistic-sensors-notes.md, "The lift line may
+# drift"): 16 flights in 10-12 m/s 2.40 -> 1.14 deg (false pitot faults on two of them
+# gone), seeds 50-57 1.00 -> 0.58, seeds 10-19 0.57 -> 0.60. Resetting the lift line's and
+# gamma's covariance to P0 once the heading had swept 180 or 360 deg was tried instead:
+# less gain in strong wind (0.85-0.92 deg), the steady wind worse, the same 6 m/s cost.
+Q: [1.0e-1, 1.0e-1, 1.0e-1, 1.0e-7, 1.0e-7, 1.0e-13, 1.0e-10, 1.0e-7, 1.0e-10]
 R_normal: [1.0, 0.0064]
 R_maneuver: [1.2, 0.0064]
 q_threshold: 0.2
