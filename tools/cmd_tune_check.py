@@ -5,8 +5,8 @@ and 20-24 (real.yaml). This command flies the reported seeds (default 3-7; the f
 ``reproduce-realistic``), estimates each with the preset and with every variant of
 ``VARIANTS`` (each knob of the preset's tuning moved down and up, one at a time, by a factor
 4 for variances and weights, 100 for the process noise Q, the zero-mean turbulence time
-constant to 30 and 120 s, the pitot's log-Jacobian weight halved and doubled: the neighbourhood
-a user tuning by hand would try), and compares,
+constant to 30 and 120 s, the pitot's log-Jacobian weight halved and doubled, the lift line's
+Q the paper's: the neighbourhood a user tuning by hand would try), and compares,
 per seed and per
 metric (alpha_aero, airspeed, RMSE after ``--skip`` s):
 
@@ -71,6 +71,8 @@ VARIANTS = {
     "input_W/4": _scaled("W", (3, 4, 5, 6), 0.25), "input_W*4": _scaled("W", (3, 4, 5, 6), 4.0),
     "arrival_c/4": _arrival(0.25), "arrival_c*4": _arrival(4.0),
     "lift_Q/100": _scaled("Q", (6, 7), 0.01), "lift_Q*100": _scaled("Q", (6, 7), 100.0),
+    # the lift line a constant, the paper's Q (what `real` had until 2026-12-18)
+    "lift_Q paper": lambda s: {"Q": s.Q[:6] + (1e-13, 1e-21) + s.Q[8:]},
     "wind_Q/100": _scaled("Q", (3, 4, 5), 0.01), "wind_Q*100": _scaled("Q", (3, 4, 5), 100.0),
     "gamma_Q/100": _scaled("Q", (8,), 0.01), "gamma_Q*100": _scaled("Q", (8,), 100.0),
     "mean_tau 30": _set(turbulence_mean_tau=30.0), "mean_tau 120": _set(turbulence_mean_tau=120.0),

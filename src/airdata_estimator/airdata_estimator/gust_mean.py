@@ -25,7 +25,7 @@ each averaged to first order over ``tau`` (the running mean until ``tau`` second
 estimates, then an exponential mean): the output could be off by that much, and nothing the
 estimator sees says which. The estimate itself is unchanged (pulling the lasting vertical
 gust into K*C_L0 instead was tried and left out: config/real.yaml). Where the gust does
-average out (W6 = 6 m/s: 60-s means of 0.3-0.8 deg and 0.1-0.4 m/s) the standard deviations
+average out (W6 = 6 m/s: 60-s means of 0.3-0.8 deg and 0.1-0.5 m/s) the standard deviations
 grow a little; in W6 = 10-12 by the 2-5 deg and 1-2 m/s the outputs are really off.
 """
 from __future__ import annotations
