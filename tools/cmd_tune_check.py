@@ -53,6 +53,12 @@ def _arrival(factor: float):
     return change
 
 
+def _paper_q(start: int, stop: int) -> tuple:
+    """Entries start:stop of the paper preset's process noise Q."""
+    from airdata_estimator.settings import load_settings
+    return tuple(load_settings("paper").Q[start:stop])
+
+
 def _measurement_variance(index: int, factor: float):
     """R_normal and R_maneuver entry ``index`` (0: f_z, 1: u^b) times ``factor``."""
     def change(s):
@@ -71,8 +77,8 @@ VARIANTS = {
     "input_W/4": _scaled("W", (3, 4, 5, 6), 0.25), "input_W*4": _scaled("W", (3, 4, 5, 6), 4.0),
     "arrival_c/4": _arrival(0.25), "arrival_c*4": _arrival(4.0),
     "lift_Q/100": _scaled("Q", (6, 7), 0.01), "lift_Q*100": _scaled("Q", (6, 7), 100.0),
-    # the lift line a constant, the paper's Q (what `real` had until 2026-12-18)
-    "lift_Q paper": lambda s: {"Q": s.Q[:6] + (1e-13, 1e-21) + s.Q[8:]},
+    # the lift line a constant: the paper preset's Q for K*C_L0 and K*C_Lalpha (what `real` had until 2026-12-18)
+    "lift_Q paper": lambda s: {"Q": s.Q[:6] + _paper_q(6, 8) + s.Q[8:]},
     "wind_Q/100": _scaled("Q", (3, 4, 5), 0.01), "wind_Q*100": _scaled("Q", (3, 4, 5), 100.0),
     "gamma_Q/100": _scaled("Q", (8,), 0.01), "gamma_Q*100": _scaled("Q", (8,), 100.0),
     "mean_tau 30": _set(turbulence_mean_tau=30.0), "mean_tau 120": _set(turbulence_mean_tau=120.0),

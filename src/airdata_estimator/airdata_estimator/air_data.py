@@ -254,7 +254,6 @@ class AirDataEstimator:
         self.circle_fit = None  # the newest CircleFitResult (fitted every CROSS_CHECK_EVERY s)
         self.cross_check_distance = math.nan  # m/s, |fit - estimate| of the steady wind (NaN: no fit)
         self.gust_mean = GustMean(settings.gust_mean_tau, settings.dt) if settings.gust_mean_tau > 0.0 else None
-        self.lasting = np.zeros(3)  # the newest lasting gust offsets (gust_mean.py; zeros: off or none yet)
 
     def misfit(self, e: Estimate, sample: Sample) -> float:
         """d of the module docstring at the newest sample."""
@@ -273,7 +272,6 @@ class AirDataEstimator:
         self._misfit, self._misfit_time = math.nan, 0.0
         if self.gust_mean is not None:
             self.gust_mean.reset()
-        self.lasting = np.zeros(3)
 
     def _diverged(self, e: Estimate, sample: Sample) -> str:
         """Why the estimator must start again, or ''."""
@@ -320,6 +318,11 @@ class AirDataEstimator:
         return False, f"agrees with the circle fit ({d:.1f} m/s)"
 
     @property
+    def lasting(self) -> np.ndarray:
+        """The lasting gust offsets (gust_mean.py) as of the newest tick; zeros when off or none yet."""
+        return np.zeros(3) if self.gust_mean is None else self.gust_mean.mean.copy()
+
+    @property
     def name(self) -> str:
         return self.core.name
 
@@ -335,7 +338,7 @@ class AirDataEstimator:
         self.last = e
         e = self._cross_checked(e, sample, fault)
         if self.gust_mean is not None and e.valid:
-            self.lasting = self.gust_mean.update(gust_offsets(e, sample, s))
+            self.gust_mean.update(gust_offsets(e, sample, s))
         sd = output_uncertainty(e, sample, s, self.lasting)
         e = with_steady_wind_floor(e, s.wind_s_std_floor)  # as published (after the outputs: no double count)
         margin = e.alpha_aero - s.stall_alpha
