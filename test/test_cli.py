@@ -204,6 +204,28 @@ def test_tune_check_compares_the_preset_with_the_best_variant(tmp_path):
     assert "within 1.2x on every seed" in r.stdout
 
 
+def test_tune_check_lift_variants_change_the_lift_line_only():
+    """tune-check's lift-line variants on `real`, whose lift line drifts where the lasting gust
+    says so (Settings.lift_drift_Q): 'lift_Q paper' is the constant line, 'lift_drift always'
+    the drift Q on every tick, lift_Q/100 scales both Q's and the drift's."""
+    import sys
+    sys.path.insert(0, str(ROOT / "tools"))
+    from cmd_tune_check import VARIANTS
+    from airdata_estimator.settings import load_settings
+    real, paper = load_settings("real"), load_settings("paper")
+    assert any(real.lift_drift_Q)
+    const = VARIANTS["lift_Q paper"](real)
+    assert const["Q"][6:8] == paper.Q[6:8] and const["lift_drift_Q"] == (0.0, 0.0)
+    always = VARIANTS["lift_drift always"](real)
+    assert always["Q"][6:8] == real.lift_drift_Q and always["lift_drift_Q"] == (0.0, 0.0)
+    small = VARIANTS["lift_Q/100"](real)
+    assert small["Q"][6:8] == pytest.approx([v / 100 for v in real.Q[6:8]])
+    assert small["lift_drift_Q"] == pytest.approx([v / 100 for v in real.lift_drift_Q])
+    for changes in (const, always, small):
+        assert changes["Q"][:6] == real.Q[:6] and changes["Q"][8:] == real.Q[8:]
+        load_settings("real", **changes)  # valid settings
+
+
 ALFA = ROOT.parent / "shared" / "data" / "alfa"
 
 

@@ -53,6 +53,15 @@ def _arrival(factor: float):
     return change
 
 
+def _lift_q(factor: float):
+    """The lift line's process noise times ``factor``: Q's K*C_L0 and K*C_Lalpha and, where
+    it drifts (Settings.lift_drift_Q), the drift's."""
+    def change(s):
+        q = _scaled("Q", (6, 7), factor)(s)
+        return {**q, "lift_drift_Q": tuple(v * factor for v in s.lift_drift_Q)} if any(s.lift_drift_Q) else q
+    return change
+
+
 def _paper_q(start: int, stop: int) -> tuple:
     """Entries start:stop of the paper preset's process noise Q."""
     from airdata_estimator.settings import load_settings
@@ -76,9 +85,12 @@ VARIANTS = {
     "turb_W/4": _scaled("W", (0, 1, 2), 0.25), "turb_W*4": _scaled("W", (0, 1, 2), 4.0),
     "input_W/4": _scaled("W", (3, 4, 5, 6), 0.25), "input_W*4": _scaled("W", (3, 4, 5, 6), 4.0),
     "arrival_c/4": _arrival(0.25), "arrival_c*4": _arrival(4.0),
-    "lift_Q/100": _scaled("Q", (6, 7), 0.01), "lift_Q*100": _scaled("Q", (6, 7), 100.0),
-    # the lift line a constant: the paper preset's Q for K*C_L0 and K*C_Lalpha (what `real` had until 2026-12-18)
-    "lift_Q paper": lambda s: {"Q": s.Q[:6] + _paper_q(6, 8) + s.Q[8:]},
+    "lift_Q/100": _lift_q(0.01), "lift_Q*100": _lift_q(100.0),
+    # the lift line a constant: the paper preset's Q for K*C_L0 and K*C_Lalpha, never drifting
+    # (what `real` had until 2026-12-18)
+    "lift_Q paper": lambda s: {"Q": s.Q[:6] + _paper_q(6, 8) + s.Q[8:], "lift_drift_Q": (0.0, 0.0)},
+    # the lift line always drifting at lift_drift_Q (what `real` had on 2026-12-18, late)
+    "lift_drift always": lambda s: {"Q": s.Q[:6] + tuple(s.lift_drift_Q) + s.Q[8:], "lift_drift_Q": (0.0, 0.0)},
     "wind_Q/100": _scaled("Q", (3, 4, 5), 0.01), "wind_Q*100": _scaled("Q", (3, 4, 5), 100.0),
     "gamma_Q/100": _scaled("Q", (8,), 0.01), "gamma_Q*100": _scaled("Q", (8,), 100.0),
     "mean_tau 30": _set(turbulence_mean_tau=30.0), "mean_tau 120": _set(turbulence_mean_tau=120.0),

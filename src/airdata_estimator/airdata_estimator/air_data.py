@@ -3,6 +3,10 @@ with a standard deviation, a validity flag and the stall margin.
 
 ``AirDataEstimator.step(sample) -> AirData`` per tick:
 
+0. where ``Settings.lift_drift_Q`` is set (``real``), the estimator's process noise of the
+   lift line follows the lasting gust as of the previous tick (gust_mean.lift_line_q): the
+   paper's constant lift line where the gust averages out, free to drift where alpha_aero
+   owes a lasting offset to it;
 1. the :class:`~airdata_estimator.pitot_monitor.PitotMonitor` checks the new pitot reading
    against the previous tick's estimate (never the future); a reading it declares faulty
    (or a missing one) is withheld from the estimator, which then runs on f_z, GNSS and its
@@ -94,7 +98,7 @@ import numpy as np
 
 from .circle_fit import CircleFit, disagreement_covariance
 from .estimators import make_estimator
-from .gust_mean import GustMean, gust_offsets
+from .gust_mean import GustMean, gust_offsets, lift_line_q
 from .model import evaluate
 from .pitot_monitor import PitotMonitor
 from .samples import (COLUMNS, Estimate, Sample, input_vector, measurement_vector, model_sample, rotation_nb,
@@ -329,6 +333,8 @@ class AirDataEstimator:
     def step(self, sample: Sample) -> AirData:
         s = self.s
         fault = self.monitor.update(sample, self.last)
+        if any(v > 0.0 for v in s.lift_drift_Q):  # from the lasting gust as of the last tick
+            self.core.Q = np.diag(lift_line_q(np.asarray(s.Q), s.lift_drift_Q, self.lasting[1], s.lift_drift_alpha))
         core_sample = dataclasses.replace(sample, pitot=math.nan) if fault else sample
         e = self.core.step(core_sample)
         why = self._diverged(e, core_sample)

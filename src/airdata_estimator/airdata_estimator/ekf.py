@@ -49,7 +49,7 @@ class EKF:
         self._measure = BufferedCall(ca.Function("ekf_measure", [sx, u], [z, ca.densify(ca.jacobian(z, sx))]))
         self.state = np.concatenate([settings.x0, settings.p0]).astype(float)
         self.P = np.diag(settings.P0).astype(float)
-        self.Q = np.diag(settings.Q)
+        self.Q = np.diag(settings.Q).astype(float)  # (9, 9) per tick, eq. 56; the wrapper may change it (air_data.py)
         self.lo = np.concatenate([[-np.inf] * 3, settings.p_min])
         self.hi = np.concatenate([[np.inf] * 3, settings.p_max])
         self._q_recent: collections.deque = collections.deque(maxlen=settings.window + 1)

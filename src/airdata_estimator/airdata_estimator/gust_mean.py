@@ -67,3 +67,22 @@ class GustMean:
         a = max(self.dt / self.tau, 1.0 / self.n)
         self.mean = self.mean + a * (np.asarray(offsets, float) - self.mean)
         return self.mean.copy()
+
+
+def lift_line_q(Q: np.ndarray, drift_q, d_alpha_aero: float, d_ref: float) -> np.ndarray:
+    """Settings.lift_drift_Q: the process noise (9,) per tick with the lift line's two terms
+    (K*C_L0, K*C_Lalpha: Q[6], Q[7]) moved from Q's toward ``drift_q`` (2,) by
+    f = min(1, (d_alpha_aero / d_ref)^2), with d_alpha_aero (rad) the lasting gust's alpha_aero
+    offset and d_ref (rad) where it is used in full.
+
+    Why: a lasting vertical gust is what a wrong lift line looks like inside a window (module
+    docstring), so where there is one the lift line should be free to move, and where there
+    is none it should stay the constant of the paper's Q (its 1e-13 and 1e-21): a lift line
+    that always drifts wanders with the K*C_L0 / mean vertical gust trade in light wind
+    (config/real.yaml). The square: the gust's 60-s mean that turbulence alone leaves
+    (0.3-0.8 deg in W6 = 6) frees the lift line less than in proportion (with `real`'s d_ref
+    of 1 deg by 0.1-0.6 of the drift), the 2-5 deg of a wrong lift line in full."""
+    q = np.array(Q, float).copy()
+    f = min(1.0, (float(d_alpha_aero) / d_ref) ** 2)
+    q[6:8] = q[6:8] + f * (np.asarray(drift_q, float) - q[6:8])
+    return q

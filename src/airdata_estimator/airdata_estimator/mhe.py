@@ -86,6 +86,7 @@ class MHE:
         self.x_hat = np.array(settings.x0, float)
         self.p_hat = np.array(settings.p0, float)
         self.P_hat = np.diag(settings.P0).astype(float)
+        self.Q = np.diag(settings.Q).astype(float)  # (9, 9) per tick, eq. 56; the wrapper may change it (air_data.py)
         self._prev_w: np.ndarray | None = None  # previous solution
         self._prev_first: tuple | None = None  # (x, p, u_tilde, ...) of the previous window start
         self._last = (self.x_hat.copy(), self.p_hat.copy())  # newest estimate (x, p)
@@ -110,7 +111,7 @@ class MHE:
         aug_mean = np.concatenate([x_prev, p_prev, np.zeros(NX + NP + NZ + NE)])
         aug_cov = np.zeros((24, 24))
         aug_cov[:9, :9] = self.P_hat
-        aug_cov[9:18, 9:18] = np.diag(s.Q)
+        aug_cov[9:18, 9:18] = self.Q
         aug_cov[18:20, 18:20] = np.diag(R * self.window[0][5])
         aug_cov[20:24, 20:24] = np.diag(self.window[0][4])
         w6 = s.w6(p_prev[0:3])

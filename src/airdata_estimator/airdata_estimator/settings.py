@@ -113,6 +113,12 @@ class Settings:
     # a wrong pitot scale (airspeed) or lift line (alpha) looks like inside a window. Also along
     # body x and z of the total wind's covariance. The estimate is unchanged. 0: off.
     gust_mean_tau: float = 0.0
+    # The lift line drifts where the lasting gust says it is off (gust_mean.lift_line_q): the
+    # per-tick process noise of K*C_L0 and K*C_Lalpha (Q's 7th and 8th) moves from Q's toward
+    # these as (d / lift_drift_alpha)^2, capped at 1, with d the lasting gust's alpha_aero
+    # offset (rad). Needs gust_mean_tau > 0. (0, 0): off (Q's always).
+    lift_drift_Q: tuple[float, ...] = (0.0, 0.0)
+    lift_drift_alpha: float = 0.0349  # rad (2 deg, as alpha_valid_std)
     # Horizontal standard deviation of the steady wind that the covariance cannot see, m/s
     # (air_data.py): the long-period part of the gust and the mean AHRS heading error, which
     # the steady wind absorbs over the estimator's memory and which differ from flight to
@@ -214,7 +220,7 @@ class Settings:
 
     def __post_init__(self) -> None:
         lengths = {"x0": 3, "p0": 6, "P0": 9, "Q": 9, "R_normal": 2, "R_maneuver": 2, "W": 7,
-                   "p_min": 6, "p_max": 6, "attitude_std": 2}
+                   "p_min": 6, "p_max": 6, "attitude_std": 2, "lift_drift_Q": 2}
         for name, n in lengths.items():
             if len(getattr(self, name)) != n:
                 raise SettingsError(f"'{name}' must have {n} values, not {len(getattr(self, name))}")
@@ -231,6 +237,10 @@ class Settings:
             raise SettingsError("'cross_check_fault_factor' must be at least 1")
         if not self.gust_mean_tau >= 0.0:
             raise SettingsError("'gust_mean_tau' must be non-negative (0: off)")
+        if any(not v >= 0.0 for v in self.lift_drift_Q) or not self.lift_drift_alpha > 0.0:
+            raise SettingsError("'lift_drift_Q' must be non-negative (0, 0: off), 'lift_drift_alpha' positive")
+        if any(v > 0.0 for v in self.lift_drift_Q) and self.gust_mean_tau <= 0.0:
+            raise SettingsError("'lift_drift_Q' needs the lasting gust: set 'gust_mean_tau' > 0")
         if not 0.0 <= self.wind_s_std_floor < 10.0:
             raise SettingsError("'wind_s_std_floor' must be in [0, 10) m/s")
         if any(not v >= 0.0 for v in self.attitude_std):

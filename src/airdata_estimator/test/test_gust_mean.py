@@ -1,13 +1,14 @@
 """gust_mean.py: the lasting gust's mean and offsets against analytic values."""
+import dataclasses
 import math
 
 import numpy as np
 import pytest
 
 from airdata_estimator.air_data import AirDataEstimator
-from airdata_estimator.gust_mean import GustMean, gust_offsets
+from airdata_estimator.gust_mean import GustMean, gust_offsets, lift_line_q
 from airdata_estimator.samples import Estimate, Sample, SolverInfo
-from airdata_estimator.settings import load_settings
+from airdata_estimator.settings import SettingsError, load_settings
 
 OK = SolverInfo("test", True, "ok", 1, 0.0, 0.0)
 
@@ -70,3 +71,29 @@ def test_the_estimate_is_unchanged_and_only_the_standard_deviations_grow():
     assert b.airspeed_std ** 2 - a.airspeed_std ** 2 == pytest.approx(on.lasting[0] ** 2, rel=1e-9)
     assert b.alpha_aero_std ** 2 - a.alpha_aero_std ** 2 == pytest.approx(on.lasting[1] ** 2, rel=1e-9)
     assert np.all(off.lasting == 0.0)
+
+
+def test_the_lift_line_drifts_as_the_square_of_the_lasting_alpha_offset():
+    Q = np.array([0.1, 0.1, 0.1, 1e-7, 1e-7, 1e-13, 1e-13, 1e-21, 1e-10])
+    drift = (1e-10, 1e-7)
+    assert lift_line_q(Q, drift, 0.0, 0.035) == pytest.approx(Q, rel=1e-12)  # no lasting gust: Q's
+    half = lift_line_q(Q, drift, -0.0175, 0.035)  # half of d_ref, either sign: a quarter of the way
+    assert half[6:8] == pytest.approx([1e-13 + 0.25 * (1e-10 - 1e-13), 1e-21 + 0.25 * (1e-7 - 1e-21)], rel=1e-12)
+    assert np.array_equal(np.delete(half, [6, 7]), np.delete(Q, [6, 7]))  # nothing else moves
+    assert lift_line_q(Q, drift, 0.1, 0.035)[6:8] == pytest.approx(drift, rel=1e-12)  # capped at the drift
+    assert Q[7] == 1e-21  # the input is not changed
+
+
+def test_the_estimator_uses_the_drifting_q_where_the_gust_lasts():
+    """An AirDataEstimator whose lasting alpha offset is at d_ref runs its core with the drift Q;
+    with no lasting gust, with Q's; and lift_drift_Q needs the lasting gust."""
+    s = load_settings("default", gust_mean_tau=5.0, lift_drift_Q=(1e-10, 1e-7), lift_drift_alpha=0.035)
+    est = AirDataEstimator("mhe", s)
+    e, sample = _level_north((0.0, 0.0, 0.0))
+    est.step(sample)
+    assert np.diag(est.core.Q) == pytest.approx(s.Q, rel=1e-12)  # no lasting gust yet
+    est.gust_mean.update(np.array([0.0, 0.035, 0.0]))
+    est.step(dataclasses.replace(sample, t=0.1))
+    assert np.diag(est.core.Q)[6:8] == pytest.approx([1e-10, 1e-7], rel=1e-12)
+    with pytest.raises(SettingsError, match="gust_mean_tau"):
+        load_settings("default", lift_drift_Q=(1e-10, 1e-7))

@@ -54,8 +54,9 @@ x0: [0.0, 0.0, 0.0]
 p0: [0.0, 0.0, 0.0, 0.01, 0.0, 1.0]
 P0: [1.0e-5, 1.0e-5, 1.0e-5, 1.0e-2, 1.0e-2, 1.0e-5, 1.0e-5, 3.0e-3, 1.0e-2]   # eq. 55 with gamma free (sigma 0.1)
 # The lift line may drift (2026-12-18): Q of K*C_L0 1e-10 and of K*C_Lalpha 1e-7 per tick (the
-# paper's 1e-13 and 1e-21 make them constants), i.e. a standard deviation growing by 0.0019
-# and 0.06 an hour. Why: the paper's flight starts straight, where the steady wind along
+# paper's 1e-13 and 1e-21 make them constants; since the same day, later, only where the
+# lasting gust says the lift line is off: lift_drift_Q, below), i.e. a standard deviation
+# growing by 0.0019 and 0.06 an hour. Why: the paper's flight starts straight, where the steady wind along
 # the track trades with gamma and the lift line (with the prior's wind of 0 a 10 m/s
 # tailwind became gamma 1.7 and K*C_Lalpha 0.02 of 0.549, its standard deviation 0.001),
 # and with constants the data after the first turns took the rest of the flight to undo it:
@@ -69,7 +70,20 @@ P0: [1.0e-5, 1.0e-5, 1.0e-5, 1.0e-2, 1.0e-2, 1.0e-5, 1.0e-5, 3.0e-3, 1.0e-2]   #
 # gone), seeds 50-57 1.00 -> 0.58, seeds 10-19 0.57 -> 0.60. Resetting the lift line's and
 # gamma's covariance to P0 once the heading had swept 180 or 360 deg was tried instead:
 # less gain in strong wind (0.85-0.92 deg), the steady wind worse, the same 6 m/s cost.
-Q: [1.0e-1, 1.0e-1, 1.0e-1, 1.0e-7, 1.0e-7, 1.0e-13, 1.0e-10, 1.0e-7, 1.0e-10]
+# Then (2026-12-18, last) the drift only where the lasting gust says the lift line is off
+# (settings.py lift_drift_Q, gust_mean.lift_line_q): Q's entries 7 and 8 are the paper's again,
+# and move toward lift_drift_Q (the drift above) as the square of the lasting alpha_aero
+# offset over lift_drift_alpha, in full from there on. Chosen between lift_drift_alpha 1 and
+# 2 deg on the same training flights, alpha_aero RMSE after 100 s, mean (drift always / 2 deg
+# / 1 deg): 6 m/s 0.509 / 0.465 / 0.477 (constant: 0.463), 8-12 m/s 0.874 / 0.878 / 0.842,
+# strong 0.900 / 0.946 / 0.892; all 23: 0.72 / 0.71 / 0.69; airspeed within 0.01 m/s of
+# each other. 1 deg: the best mean. Never chosen on (drift always -> 1 deg): 16 flights in
+# 10-12 m/s 1.14 -> 1.13 deg, seeds 10-19 0.60 -> 0.58 (constant 0.57), seeds 50-57 0.58 ->
+# 0.61 (constant 1.00); airspeed the same to 0.01 m/s. Reported seeds 3-7 (seen after the
+# choice): 0.575 -> 0.455 deg (constant 0.391), airspeed 0.190 -> 0.193 m/s.
+Q: [1.0e-1, 1.0e-1, 1.0e-1, 1.0e-7, 1.0e-7, 1.0e-13, 1.0e-13, 1.0e-21, 1.0e-10]
+lift_drift_Q: [1.0e-10, 1.0e-7]
+lift_drift_alpha: 0.01745
 R_normal: [1.0, 0.0064]
 R_maneuver: [1.2, 0.0064]
 q_threshold: 0.2
