@@ -109,7 +109,9 @@ def test_estimator_node_on_the_simulator(launch, ros):
     assert wind and wind[-1].twist.twist.linear.x == pytest.approx(last.wind.x, abs=2.0)
     names = {s.name for d in diag for s in d.status}
     assert {"airdata: input imu", "airdata: input pitot", "airdata: estimator", "airdata: pitot",
-            "airdata: wind cross-check"} <= names
+            "airdata: wind cross-check", "airdata: lasting gust"} <= names
+    lasting = [s for s in diag[-1].status if s.name == "airdata: lasting gust"]
+    assert lasting[0].message == "off" and lasting[0].level == DiagnosticStatus.OK  # default: gust_mean_tau 0
     cross = [s for s in diag[-1].status if s.name == "airdata: wind cross-check"]
     assert cross and cross[0].message.startswith(("agrees with the circle fit", "steady wind")), cross  # 130 s: circled
     # the outputs' statistics and flags (air_data.py): variances set, a healthy pitot, no stall

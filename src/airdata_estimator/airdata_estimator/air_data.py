@@ -6,7 +6,9 @@ with a standard deviation, a validity flag and the stall margin.
 0. where ``Settings.lift_drift_Q`` is set (``real``), the estimator's process noise of the
    lift line follows the lasting gust as of the previous tick (gust_mean.lift_line_q): the
    paper's constant lift line where the gust averages out, free to drift where alpha_aero
-   owes a lasting offset to it;
+   owes a lasting offset to it; while it drifts in full within ``pitot_bias_tau`` of the
+   pull of 3. moving the estimator, the pitot monitor holds the lift line suspect
+   (``lift_suspect``, as in 3.);
 1. the :class:`~airdata_estimator.pitot_monitor.PitotMonitor` checks the new pitot reading
    against the previous tick's estimate (never the future); a reading it declares faulty
    (or a missing one) is withheld from the estimator, which then runs on f_z, GNSS and its
@@ -19,7 +21,10 @@ with a standard deviation, a validity flag and the stall margin.
    covariance is widened by the excess, along the difference (``with_cross_check``). The
    estimate is unchanged (the monitor and the next tick see the estimator's own); the
    standard deviations below take the widened covariance. Why: in strong wind the MHE's
-   steady wind can settle metres per second off while its covariance says centimetres;
+   steady wind can settle metres per second off while its covariance says centimetres.
+   With ``Settings.cross_check_pull_tau`` (``real``) the estimator is also pulled toward a
+   fresh fit from the next tick on: its steady wind by dt / tau of the excess, gamma by the
+   same fraction (circle_fit.pull_toward_fit);
 4. the standard deviations are propagated to first order from the estimate's covariance of
    (x, p) and the sensor noise; the AHRS error is not in the estimation model, so its
    standard deviation (``Settings.attitude_std``) is added where it acts:
@@ -96,9 +101,9 @@ import math
 
 import numpy as np
 
-from .circle_fit import CircleFit, disagreement_covariance
+from .circle_fit import CircleFit, disagreement_covariance, pull_toward_fit
 from .estimators import make_estimator
-from .gust_mean import GustMean, gust_offsets, lift_line_q
+from .gust_mean import GustMean, gust_offsets, lift_drift_fraction, lift_line_q
 from .model import evaluate
 from .pitot_monitor import PitotMonitor
 from .samples import (COLUMNS, Estimate, Sample, input_vector, measurement_vector, model_sample, rotation_nb,
@@ -257,7 +262,12 @@ class AirDataEstimator:
         self.circle = CircleFit(settings.cross_check_span, settings.dt) if settings.cross_check_span > 0.0 else None
         self.circle_fit = None  # the newest CircleFitResult (fitted every CROSS_CHECK_EVERY s)
         self.cross_check_distance = math.nan  # m/s, |fit - estimate| of the steady wind (NaN: no fit)
+        # the newest tick (s) the pull toward the fit moved the estimator (Settings.cross_check_pull_tau):
+        # for cross_check_span after it the steady wind is known to the fit's error, not its
+        # covariance's; for pitot_bias_tau, the lift line to the pitot monitor is suspect
+        self.last_pull_t = -math.inf
         self.gust_mean = GustMean(settings.gust_mean_tau, settings.dt) if settings.gust_mean_tau > 0.0 else None
+        self._lift_drifts = any(v > 0.0 for v in settings.lift_drift_Q)  # Settings.lift_drift_Q on
 
     def misfit(self, e: Estimate, sample: Sample) -> float:
         """d of the module docstring at the newest sample."""
@@ -274,6 +284,7 @@ class AirDataEstimator:
         self.resets += 1
         self.reset_reason = why
         self._misfit, self._misfit_time = math.nan, 0.0
+        self.last_pull_t = -math.inf
         if self.gust_mean is not None:
             self.gust_mean.reset()
 
@@ -302,10 +313,15 @@ class AirDataEstimator:
             self.circle_fit = self.circle.fit() or self.circle_fit  # the last one holds between circles
         if self.circle_fit is None or not e.valid:
             self.cross_check_distance = math.nan
-            self.monitor.lift_suspect = False
             return e
         self.cross_check_distance = float(np.linalg.norm(self.circle_fit.wind_ne - np.asarray(e.p[0:2], float)))
-        self.monitor.lift_suspect = self.cross_check_distance > self.s.cross_check_fit_error  # from the next tick
+        if self.s.cross_check_pull_tau > 0.0 and self.circle_fit.t >= sample.t - CROSS_CHECK_EVERY - 1e-9:
+            # a fit of the last second (not one held since the last circle): pull toward it
+            step = pull_toward_fit(e.p, self.circle_fit, self.s.cross_check_fit_error,
+                                   self.s.dt / self.s.cross_check_pull_tau)
+            if step.any():
+                self.core.shift(step)
+                self.last_pull_t = sample.t
         return with_cross_check(e, self.circle_fit.wind_ne, self.s.cross_check_fit_error)
 
     def cross_check_status(self) -> tuple[bool, str]:
@@ -316,7 +332,7 @@ class AirDataEstimator:
         if not math.isfinite(self.cross_check_distance):
             return False, "no full circle yet" if self.circle_fit is None else "no valid estimate"
         d = self.cross_check_distance
-        if self.monitor.lift_suspect:  # set by _cross_checked: the one place that decides
+        if d > self.s.cross_check_fit_error:  # as with_cross_check decides
             return True, (f"steady wind {d:.1f} m/s from the circle fit (its error "
                           f"{self.s.cross_check_fit_error:g} m/s): standard deviations widened")
         return False, f"agrees with the circle fit ({d:.1f} m/s)"
@@ -327,13 +343,34 @@ class AirDataEstimator:
         return np.zeros(3) if self.gust_mean is None else self.gust_mean.mean.copy()
 
     @property
+    def lift_drift(self) -> float:
+        """How far the lift line's process noise is toward Settings.lift_drift_Q for the next
+        tick (gust_mean.lift_drift_fraction), 0..1; 0 when off."""
+        if not self._lift_drifts:
+            return 0.0
+        return lift_drift_fraction(self.lasting[1], self.s.lift_drift_alpha)
+
+    def lasting_gust_status(self) -> tuple[bool, str]:
+        """(warn, message) for diagnostics: warn while alpha_aero's lasting offset frees the lift
+        line in full (Settings.lift_drift_Q: the lift line is being learnt again) or, with no
+        drift set, exceeds alpha_valid_std."""
+        if self.gust_mean is None:
+            return False, "off"
+        d_va, d_alpha, _ = self.lasting
+        line = f"airspeed {d_va:+.2f} m/s, alpha_aero {math.degrees(d_alpha):+.2f} deg owed to a lasting gust"
+        if self._lift_drifts:
+            f = self.lift_drift
+            return f >= 1.0, line + (f"; lift line drifting ({100 * f:.0f} % of lift_drift_Q)" if f > 0.0 else "")
+        return abs(d_alpha) > self.s.alpha_valid_std, line
+
+    @property
     def name(self) -> str:
         return self.core.name
 
     def step(self, sample: Sample) -> AirData:
         s = self.s
         fault = self.monitor.update(sample, self.last)
-        if any(v > 0.0 for v in s.lift_drift_Q):  # from the lasting gust as of the last tick
+        if self._lift_drifts:  # from the lasting gust as of the last tick
             self.core.Q = np.diag(lift_line_q(np.asarray(s.Q), s.lift_drift_Q, self.lasting[1], s.lift_drift_alpha))
         core_sample = dataclasses.replace(sample, pitot=math.nan) if fault else sample
         e = self.core.step(core_sample)
@@ -345,8 +382,19 @@ class AirDataEstimator:
         e = self._cross_checked(e, sample, fault)
         if self.gust_mean is not None and e.valid:
             self.gust_mean.update(gust_offsets(e, sample, s))
+        # the pitot monitor's lift_suspect, from the next tick: the steady wind off the circle
+        # fit (the lift line was learnt on a wrong airspeed; NaN without a fit: no), or, within
+        # pitot_bias_tau of the pull moving that wind, the lift line drifting in full (still
+        # being learnt again: the pull ends the first before the lift line is learnt)
+        recently_pulled = sample.t - self.last_pull_t <= s.pitot_bias_tau
+        self.monitor.lift_suspect = bool(self.cross_check_distance > s.cross_check_fit_error
+                                         or (recently_pulled and self._lift_drifts and self.lift_drift >= 1.0))
         sd = output_uncertainty(e, sample, s, self.lasting)
-        e = with_steady_wind_floor(e, s.wind_s_std_floor)  # as published (after the outputs: no double count)
+        # as published (after the outputs: no double count); within cross_check_span of the pull
+        # moving the estimator, at least the fit's error (the estimate is then the fit's)
+        pulled_lately = sample.t - self.last_pull_t <= s.cross_check_span
+        floor = max(s.wind_s_std_floor, s.cross_check_fit_error) if pulled_lately else s.wind_s_std_floor
+        e = with_steady_wind_floor(e, floor)
         margin = e.alpha_aero - s.stall_alpha
         return AirData(
             estimate=e, airspeed_std=sd["airspeed"], alpha_aero_std=sd["alpha_aero"], alpha_wind_std=sd["alpha_wind"],

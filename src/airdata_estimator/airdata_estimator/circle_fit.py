@@ -14,7 +14,10 @@ per sample k (eq. 4 and 24 row 2 with the air-relative velocity's direction held
 body axes: beta = 0 and w_r = c u_r, a mean alpha), three rows per sample, linear in the
 four unknowns (gamma, c, w_n, w_e). The turbulence over the span is left in the residual,
 so the fit's own error is the gust's mean over the span (0.5-1.0 m/s in W6 = 6-8 on the
-training flights): it is a coarse check, not an estimator.
+training flights): it is a coarse check, not an estimator. Where the estimate is farther from
+it than that error, only the excess is acted on: the covariance widened by it
+(``disagreement_covariance``) and, with ``Settings.cross_check_pull_tau``, the estimator
+pulled toward the fit by it (``pull_toward_fit``).
 
 ``CircleFit.add(sample)`` buffers healthy samples (a reading the pitot monitor withheld is
 not added); ``fit()`` solves over the last ``span`` seconds once the heading has turned a
@@ -89,3 +92,26 @@ def disagreement_covariance(d: np.ndarray, fit_error: float) -> np.ndarray:
     if excess <= 0.0 or n2 <= 0.0:
         return np.zeros((2, 2))
     return excess / n2 * np.outer(d, d)
+
+
+def pull_toward_fit(p: np.ndarray, fit: CircleFitResult, fit_error: float, a: float) -> np.ndarray:
+    """Settings.cross_check_pull_tau: the step (6,) of the parameters p = (u_s, v_s, w_s,
+    K*C_L0, K*C_Lalpha, gamma) toward the fit, a = dt / tau per tick. With d the fit's steady
+    wind less p's (north-east, m/s) and f = a (1 - fit_error / |d|): the wind moves by f d, i.e.
+    a times the part of |d| the fit's own error does not explain, and gamma by f (fit gamma -
+    gamma); nothing else, and nothing where |d| <= fit_error.
+
+    Why gamma too: in straight flight the along-track wind and the pitot scale trade (eq. 24
+    row 2 cannot tell a tailwind from a pitot reading low), which is how the estimate got off;
+    moving the wind alone leaves the scale that matched it (training flight seed 57, 12 m/s:
+    airspeed 1.63 -> 1.56 m/s RMS with the wind alone, 1.13 with both)."""
+    p = np.asarray(p, float)
+    d = np.asarray(fit.wind_ne, float) - p[0:2]
+    n = float(np.linalg.norm(d))
+    step = np.zeros(6)
+    if n <= fit_error or n <= 0.0:
+        return step
+    f = a * (1.0 - fit_error / n)
+    step[0:2] = f * d
+    step[5] = f * (fit.gamma - p[5])
+    return step

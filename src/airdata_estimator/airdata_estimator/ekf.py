@@ -56,6 +56,11 @@ class EKF:
         self._u_prev: np.ndarray | None = None
         self.ticks = 0
 
+    def shift(self, delta_p: np.ndarray) -> None:
+        """Move the parameter estimate by ``delta_p`` (6,), clipped to the bounds (air_data.py:
+        the cross-check's pull)."""
+        self.state[3:9] = np.clip(self.state[3:9] + np.asarray(delta_p, float), self.lo[3:9], self.hi[3:9])
+
     def step(self, sample: Sample) -> Estimate:
         sample, has_pitot = model_sample(sample, self.s, self.state[0:3], self.state[3:9])
         rows = [0, 1] if has_pitot else [0]

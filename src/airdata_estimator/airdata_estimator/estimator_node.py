@@ -561,6 +561,15 @@ class EstimatorNode(Node):
                     KeyValue(key="fit_time_s", value=f"{fit.t:.1f}" if fit else "-"),
                     KeyValue(key="fit_gamma", value=f"{fit.gamma:.4f}" if fit else "-")]
         arr.status.append(s)
+        warn, message = self.estimator.lasting_gust_status()
+        s = DiagnosticStatus(name="airdata: lasting gust", hardware_id=self.estimator.name)
+        s.level, s.message = (DiagnosticStatus.WARN if warn else DiagnosticStatus.OK), message
+        d_va, d_alpha_aero, d_alpha_wind = self.estimator.lasting
+        s.values = [KeyValue(key="airspeed_mps", value=f"{d_va:.3f}"),
+                    KeyValue(key="alpha_aero_deg", value=f"{math.degrees(d_alpha_aero):.3f}"),
+                    KeyValue(key="alpha_wind_deg", value=f"{math.degrees(d_alpha_wind):.3f}"),
+                    KeyValue(key="lift_drift", value=f"{self.estimator.lift_drift:.2f}")]
+        arr.status.append(s)
         self.pub_diag.publish(arr)
 
     def make_executor(self):

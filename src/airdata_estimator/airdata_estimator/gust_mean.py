@@ -83,6 +83,10 @@ def lift_line_q(Q: np.ndarray, drift_q, d_alpha_aero: float, d_ref: float) -> np
     (0.3-0.8 deg in W6 = 6) frees the lift line less than in proportion (with `real`'s d_ref
     of 1 deg by 0.1-0.6 of the drift), the 2-5 deg of a wrong lift line in full."""
     q = np.array(Q, float).copy()
-    f = min(1.0, (float(d_alpha_aero) / d_ref) ** 2)
-    q[6:8] = q[6:8] + f * (np.asarray(drift_q, float) - q[6:8])
+    q[6:8] = q[6:8] + lift_drift_fraction(d_alpha_aero, d_ref) * (np.asarray(drift_q, float) - q[6:8])
     return q
+
+
+def lift_drift_fraction(d_alpha_aero: float, d_ref: float) -> float:
+    """f of lift_line_q: min(1, (d_alpha_aero / d_ref)^2), 0..1."""
+    return min(1.0, (float(d_alpha_aero) / d_ref) ** 2)

@@ -94,6 +94,18 @@ class MHE:
         self._ur_mean = 0.0
         self.failures = 0
 
+    def shift(self, delta_p: np.ndarray) -> None:
+        """Move the parameter estimate by ``delta_p`` (6,) from the next tick on: the previous
+        window start's p, from which the next arrival cost is propagated (the arrival mean
+        before the first full window), clipped to the bounds (air_data.py: the cross-check's
+        pull)."""
+        delta_p = np.asarray(delta_p, float)
+        if self._prev_first is None:
+            self.p_hat = np.clip(self.p_hat + delta_p, self.s.p_min, self.s.p_max)
+            return
+        x, p, *rest = self._prev_first
+        self._prev_first = (x, np.clip(np.asarray(p, float) + delta_p, self.s.p_min, self.s.p_max), *rest)
+
     # --- one tick ------------------------------------------------------------------------
     def excitation(self) -> float:
         """0..1: the heading change over the window / excitation_yaw_range (see Settings)."""

@@ -44,7 +44,10 @@ of wind the MHE's is 1.7-3.7 m/s off when the monitor arms), the lift coefficien
 on a wrong airspeed, and the statistic reached 0.17-0.25 on healthy pitots (seeds 57, 61, 62,
 false faults of 23-365 s, the threshold at its fixed 0.15). The fixed threshold
 ``pitot_fault_threshold`` is then ``cross_check_fault_factor`` times larger
-(``lift_suspect``), and once the steady wind agrees again the factor relaxes to 1 over
+(``lift_suspect``; in ``real`` also while the lift line drifts in full within
+``pitot_bias_tau`` of the pull toward the circle fit moving the estimate, air_data.py: the
+pull makes the steady wind agree before the lift line is learnt again), and once the
+suspicion ends the factor relaxes to 1 over
 ``pitot_bias_tau`` (first order): the lift line learnt on the wrong airspeed is learnt again
 only as fast as the check's long-term mean follows it. (Until 2026-12-18 it fell to 1 at once,
 and on 10-12 m/s flights of W6 = the wind speed a healthy pitot was declared faulty 1-68 s

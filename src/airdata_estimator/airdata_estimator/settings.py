@@ -130,13 +130,20 @@ class Settings:
     # wind-triangle fit over the last cross_check_span seconds (s; 0: off) once they hold a full
     # circle; where the estimate's steady wind is farther from it than cross_check_fit_error
     # (m/s, the fit's own horizontal error), the steady wind's covariance is widened by the
-    # excess, and with it every output's standard deviation. The estimate itself is unchanged.
+    # excess, and with it every output's standard deviation. The estimate itself is unchanged
+    # (but see cross_check_pull_tau).
     cross_check_span: float = 0.0
     cross_check_fit_error: float = 1.0
     # ... and while it widens, the pitot monitor's fixed threshold (pitot_fault_threshold, not
     # the spread-based one) is this many times larger (pitot_monitor.py: the lift line was
     # learnt on a wrong airspeed), relaxing to 1 over pitot_bias_tau once it agrees. 1: off.
     cross_check_fault_factor: float = 1.0
+    # ... and the estimate pulled toward the fit (circle_fit.pull_toward_fit), s (0: off, the
+    # estimate unchanged): on each tick with a fit of the last second that is farther from the
+    # estimate's steady wind than cross_check_fit_error, the estimator's steady wind moves
+    # toward the fit's by dt / this of the excess, and gamma by the same fraction toward the
+    # fit's scale (the two trade in straight flight: why the estimate is off).
+    cross_check_pull_tau: float = 0.0
     beta_valid_std: float = 0.0349  # rad (2 deg): beta_valid falls above this standard deviation
     alpha_valid_std: float = 0.0349  # rad (2 deg): alpha_valid falls above alpha_aero's standard deviation
     # m/s: wind_valid falls when the total wind's horizontal standard deviation (its largest, in
@@ -235,6 +242,10 @@ class Settings:
             raise SettingsError("'cross_check_span' must be in [0, 3600] s and 'cross_check_fit_error' non-negative")
         if not self.cross_check_fault_factor >= 1.0:
             raise SettingsError("'cross_check_fault_factor' must be at least 1")
+        if not self.cross_check_pull_tau >= 0.0:
+            raise SettingsError("'cross_check_pull_tau' must be non-negative (0: off)")
+        if self.cross_check_pull_tau > 0.0 and self.cross_check_span <= 0.0:
+            raise SettingsError("'cross_check_pull_tau' needs the cross-check: set 'cross_check_span' > 0")
         if not self.gust_mean_tau >= 0.0:
             raise SettingsError("'gust_mean_tau' must be non-negative (0: off)")
         if any(not v >= 0.0 for v in self.lift_drift_Q) or not self.lift_drift_alpha > 0.0:

@@ -5,9 +5,9 @@ import numpy as np
 import pytest
 
 from airdata_estimator.air_data import AirDataEstimator, with_cross_check
-from airdata_estimator.circle_fit import CircleFit, disagreement_covariance
+from airdata_estimator.circle_fit import CircleFit, CircleFitResult, disagreement_covariance, pull_toward_fit
 from airdata_estimator.samples import Estimate, Sample, SolverInfo, rotation_nb
-from airdata_estimator.settings import load_settings
+from airdata_estimator.settings import SettingsError, load_settings
 
 GAMMA, C, WIND = 1.13, 0.05, np.array([-3.0, 7.0])  # the truth of the synthetic circle (NED wind, m/s)
 OK = SolverInfo("test", True, "ok", 1, 0.0, 0.0)
@@ -130,3 +130,34 @@ def test_the_monitor_is_told_while_the_cross_check_widens():
     for s in _circle_samples(130.0):
         on.step(s)
         assert on.monitor.lift_suspect == (on.cross_check_distance > 1.0)  # NaN (no fit): False
+
+
+def test_the_pull_moves_wind_and_gamma_by_the_unexplained_part_only():
+    fit = CircleFitResult(t=0.0, gamma=1.13, c=0.05, wind_ne=np.array([3.0, 4.0]), rms=0.5)
+    p = np.array([0.0, 0.0, 0.1, 0.01, 0.5, 1.03])
+    step = pull_toward_fit(p, fit, fit_error=1.0, a=0.1)  # |d| = 5: f = 0.1 (1 - 1/5) = 0.08
+    np.testing.assert_allclose(step, [0.08 * 3.0, 0.08 * 4.0, 0.0, 0.0, 0.0, 0.08 * 0.10], atol=1e-12)
+    assert np.linalg.norm(step[0:2]) == pytest.approx(0.1 * (5.0 - 1.0))  # a times the excess
+    np.testing.assert_array_equal(pull_toward_fit(np.array([2.5, 3.5, 0, 0, 0, 1.0]), fit, 1.0, 0.1), np.zeros(6))
+
+
+@pytest.mark.parametrize("name", ["ekf", "mhe"])
+def test_pulled_toward_the_fit_the_steady_wind_gets_there(name):
+    """On the synthetic circle (the fit exact), with the pull the estimator's steady wind ends
+    nearer the truth than without, and the pull leaves it alone within the fit's error."""
+    ends, gammas = {}, {}
+    for tau in (0.0, 5.0):
+        est = AirDataEstimator(name, load_settings("default", cross_check_span=90.0, cross_check_pull_tau=tau,
+                                                   cross_check_fault_factor=1.0))
+        for s in _circle_samples(160.0):
+            est.step(s)
+        ends[tau], gammas[tau] = np.linalg.norm(est.last.p[0:2] - WIND), est.last.p[5]
+        published = est.step(_circle_samples(160.1)[-1]).estimate.p_std[0:2]
+        assert (160.0 - est.last_pull_t <= 90.0) == (tau > 0.0)  # pulled within cross_check_span
+        if tau > 0.0:  # then the published steady wind is known to the fit's error (1 m/s), no better
+            assert np.all(published >= 1.0)
+    # the pull brings the wind within the fit's error (1 m/s; measured 0.86-0.94 against 2.4-2.6)
+    assert ends[5.0] < 1.0 < ends[0.0], ends
+    assert abs(gammas[5.0] - GAMMA) < abs(gammas[0.0] - GAMMA) - 0.05, gammas  # and gamma toward the fit's
+    with pytest.raises(SettingsError, match="cross_check_span"):
+        load_settings("default", cross_check_span=0.0, cross_check_pull_tau=5.0)

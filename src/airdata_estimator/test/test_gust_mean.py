@@ -95,5 +95,23 @@ def test_the_estimator_uses_the_drifting_q_where_the_gust_lasts():
     est.gust_mean.update(np.array([0.0, 0.035, 0.0]))
     est.step(dataclasses.replace(sample, t=0.1))
     assert np.diag(est.core.Q)[6:8] == pytest.approx([1e-10, 1e-7], rel=1e-12)
+    assert est.lift_drift == 1.0
+    assert not est.monitor.lift_suspect  # never pulled: the lift line's drift alone is no suspicion
+    est.last_pull_t = -60.0  # as if the pull toward the circle fit had acted (test_circle_fit.py)
+    est.step(dataclasses.replace(sample, t=0.15))
+    assert not est.monitor.lift_suspect  # ... more than pitot_bias_tau (60 s) ago: no suspicion
+    est.last_pull_t = -59.0
+    est.step(dataclasses.replace(sample, t=0.17))
+    assert est.monitor.lift_suspect  # within it: the wind was off and the lift line is being learnt again
+    warn, message = est.lasting_gust_status()  # diagnostics: the lift line is being learnt again
+    assert warn and message.endswith("; lift line drifting (100 % of lift_drift_Q)"), message
+    est.gust_mean.update(np.zeros(3))  # the second of two samples: the running mean, 0.035 / 2
+    assert est.lift_drift == pytest.approx(0.25)  # (1/2)^2
+    warn, message = est.lasting_gust_status()
+    assert not warn and "alpha_aero +1.00 deg owed to a lasting gust; lift line drifting (25 %" in message, message
+    est.step(dataclasses.replace(sample, t=0.2))  # no circle fit yet: not suspect once under d_ref, pulled or not
+    assert not est.monitor.lift_suspect
+    off = AirDataEstimator("mhe", load_settings("default"))
+    assert off.lift_drift == 0.0 and off.lasting_gust_status() == (False, "off")
     with pytest.raises(SettingsError, match="gust_mean_tau"):
         load_settings("default", lift_drift_Q=(1e-10, 1e-7))

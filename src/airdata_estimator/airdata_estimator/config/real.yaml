@@ -177,3 +177,23 @@ cross_check_span: 90.0
 # in 10 m/s from 60 (seed 73) 27.3 s after it showed, against 20.2 s with 1 (and 2 false
 # alarms before it with 1, none with 2). Scaling the spread-based threshold too hid that drift.
 cross_check_fault_factor: 2.0
+# The estimate pulled toward the circle fit (settings.py, circle_fit.pull_toward_fit),
+# 2026-12-18 (last): where a fit of the last second is more than cross_check_fit_error from the
+# estimate's steady wind, the estimator's steady wind moves toward the fit's by dt / 10 s of
+# the excess each tick, gamma by the same fraction toward the fit's scale. Why: in 8-12 m/s
+# the MHE's steady wind stayed 1-3 m/s off all flight (the straight-flight start's trade with
+# gamma), while the fit during the circles was 0.4-1.1 m/s off. Chosen on the training flights
+# (as the lift drift above; RMSE after 100 s, means; airspeed / steady wind, m/s) among tau
+# off / 30 / 10 / 3 s with gamma, and 10 s with the wind alone: 6 m/s 0.208 / 0.210 / 0.212 /
+# 0.214, wind alone 0.209; steady wind 0.571 / 0.548 / 0.539 / 0.532, 0.537; 8-12 m/s airspeed
+# 0.441 / 0.430 / 0.458 / 0.476, 0.428; steady wind 1.249 / 0.629 / 0.548 / 0.522, 0.567;
+# strong airspeed 1.244 / 1.080 / 0.986 / 0.974, 1.100; steady wind 1.746 / 1.222 / 1.094 /
+# 1.046, 1.098; all 23 airspeed 0.514 / 0.476 / 0.466 / 0.470, 0.479 (the criterion), steady
+# wind 1.062 / 0.723 / 0.663 / 0.640, 0.670; alpha_aero within 0.01 deg. Seed 50's false pitot
+# fault (885 ticks) gone with gamma, a new one on seed 57 (144 ticks) with the wind alone.
+# With it (air_data.py): the published steady wind's standard deviation at least
+# cross_check_fit_error for cross_check_span after the pull last moved the estimate, and the
+# lift line suspect to the pitot monitor while it drifts in full within pitot_bias_tau of
+# that (two false faults on flights never chosen on without it, docs/realistic-sensors-notes.md,
+# "The estimate pulled toward the circle fit").
+cross_check_pull_tau: 10.0
