@@ -58,7 +58,7 @@ def _lift_q(factor: float):
     it drifts (Settings.lift_drift_Q), the drift's."""
     def change(s):
         q = _scaled("Q", (6, 7), factor)(s)
-        return {**q, "lift_drift_Q": tuple(v * factor for v in s.lift_drift_Q)} if any(s.lift_drift_Q) else q
+        return {**q, "lift_drift_Q": tuple(v * factor for v in s.lift_drift_Q)} if s.lift_drifts else q
     return change
 
 

@@ -267,7 +267,6 @@ class AirDataEstimator:
         # covariance's; for pitot_bias_tau, the lift line to the pitot monitor is suspect
         self.last_pull_t = -math.inf
         self.gust_mean = GustMean(settings.gust_mean_tau, settings.dt) if settings.gust_mean_tau > 0.0 else None
-        self._lift_drifts = any(v > 0.0 for v in settings.lift_drift_Q)  # Settings.lift_drift_Q on
 
     def misfit(self, e: Estimate, sample: Sample) -> float:
         """d of the module docstring at the newest sample."""
@@ -332,10 +331,16 @@ class AirDataEstimator:
         if not math.isfinite(self.cross_check_distance):
             return False, "no full circle yet" if self.circle_fit is None else "no valid estimate"
         d = self.cross_check_distance
-        if d > self.s.cross_check_fit_error:  # as with_cross_check decides
+        if self.cross_check_widening:
             return True, (f"steady wind {d:.1f} m/s from the circle fit (its error "
                           f"{self.s.cross_check_fit_error:g} m/s): standard deviations widened")
         return False, f"agrees with the circle fit ({d:.1f} m/s)"
+
+    @property
+    def cross_check_widening(self) -> bool:
+        """The steady wind is farther from the circle fit than the fit's error at the newest
+        tick (with_cross_check widens its covariance); False without a fit."""
+        return bool(self.cross_check_distance > self.s.cross_check_fit_error)
 
     @property
     def lasting(self) -> np.ndarray:
@@ -346,7 +351,7 @@ class AirDataEstimator:
     def lift_drift(self) -> float:
         """How far the lift line's process noise is toward Settings.lift_drift_Q for the next
         tick (gust_mean.lift_drift_fraction), 0..1; 0 when off."""
-        if not self._lift_drifts:
+        if not self.s.lift_drifts:
             return 0.0
         return lift_drift_fraction(self.lasting[1], self.s.lift_drift_alpha)
 
@@ -358,7 +363,7 @@ class AirDataEstimator:
             return False, "off"
         d_va, d_alpha, _ = self.lasting
         line = f"airspeed {d_va:+.2f} m/s, alpha_aero {math.degrees(d_alpha):+.2f} deg owed to a lasting gust"
-        if self._lift_drifts:
+        if self.s.lift_drifts:
             f = self.lift_drift
             return f >= 1.0, line + (f"; lift line drifting ({100 * f:.0f} % of lift_drift_Q)" if f > 0.0 else "")
         return abs(d_alpha) > self.s.alpha_valid_std, line
@@ -370,7 +375,7 @@ class AirDataEstimator:
     def step(self, sample: Sample) -> AirData:
         s = self.s
         fault = self.monitor.update(sample, self.last)
-        if self._lift_drifts:  # from the lasting gust as of the last tick
+        if self.s.lift_drifts:  # from the lasting gust as of the last tick
             self.core.Q = np.diag(lift_line_q(np.asarray(s.Q), s.lift_drift_Q, self.lasting[1], s.lift_drift_alpha))
         core_sample = dataclasses.replace(sample, pitot=math.nan) if fault else sample
         e = self.core.step(core_sample)
@@ -387,8 +392,8 @@ class AirDataEstimator:
         # pitot_bias_tau of the pull moving that wind, the lift line drifting in full (still
         # being learnt again: the pull ends the first before the lift line is learnt)
         recently_pulled = sample.t - self.last_pull_t <= s.pitot_bias_tau
-        self.monitor.lift_suspect = bool(self.cross_check_distance > s.cross_check_fit_error
-                                         or (recently_pulled and self._lift_drifts and self.lift_drift >= 1.0))
+        self.monitor.lift_suspect = self.cross_check_widening or (
+            recently_pulled and s.lift_drifts and self.lift_drift >= 1.0)
         sd = output_uncertainty(e, sample, s, self.lasting)
         # as published (after the outputs: no double count); within cross_check_span of the pull
         # moving the estimator, at least the fit's error (the estimate is then the fit's)

@@ -23,8 +23,9 @@ the steady wind alone):
 
 each averaged to first order over ``tau`` (the running mean until ``tau`` seconds of valid
 estimates, then an exponential mean): the output could be off by that much, and nothing the
-estimator sees says which. The estimate itself is unchanged (pulling the lasting vertical
-gust into K*C_L0 instead was tried and left out: config/real.yaml). Where the gust does
+estimator sees says which. The estimate itself is unchanged but for the lift line's process
+noise, which follows d_alpha_aero where Settings.lift_drift_Q is set (lift_line_q, below;
+pulling the lasting vertical gust into K*C_L0 instead was tried and left out: config/real.yaml). Where the gust does
 average out (W6 = 6 m/s: 60-s means of 0.3-0.8 deg and 0.1-0.5 m/s) the standard deviations
 grow a little; in W6 = 10-12 by the 2-5 deg and 1-2 m/s the outputs are really off.
 """

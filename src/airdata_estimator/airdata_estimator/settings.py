@@ -111,7 +111,8 @@ class Settings:
     # mean over this time of what it owes to the estimated gust (the output minus the same with
     # the steady wind alone): a lasting gust, which the turbulence model does not have, is what
     # a wrong pitot scale (airspeed) or lift line (alpha) looks like inside a window. Also along
-    # body x and z of the total wind's covariance. The estimate is unchanged. 0: off.
+    # body x and z of the total wind's covariance. The estimate is unchanged (but see
+    # lift_drift_Q). 0: off.
     gust_mean_tau: float = 0.0
     # The lift line drifts where the lasting gust says it is off (gust_mean.lift_line_q): the
     # per-tick process noise of K*C_L0 and K*C_Lalpha (Q's 7th and 8th) moves from Q's toward
@@ -250,7 +251,7 @@ class Settings:
             raise SettingsError("'gust_mean_tau' must be non-negative (0: off)")
         if any(not v >= 0.0 for v in self.lift_drift_Q) or not self.lift_drift_alpha > 0.0:
             raise SettingsError("'lift_drift_Q' must be non-negative (0, 0: off), 'lift_drift_alpha' positive")
-        if any(v > 0.0 for v in self.lift_drift_Q) and self.gust_mean_tau <= 0.0:
+        if self.lift_drifts and self.gust_mean_tau <= 0.0:
             raise SettingsError("'lift_drift_Q' needs the lasting gust: set 'gust_mean_tau' > 0")
         if not 0.0 <= self.wind_s_std_floor < 10.0:
             raise SettingsError("'wind_s_std_floor' must be in [0, 10) m/s")
@@ -304,6 +305,11 @@ class Settings:
     @property
     def dt(self) -> float:
         return 1.0 / self.rate
+
+    @property
+    def lift_drifts(self) -> bool:
+        """lift_drift_Q is on (not (0, 0))."""
+        return any(v > 0.0 for v in self.lift_drift_Q)
 
     def arrival_weight_at(self, excitation: float) -> float:
         """c for an excitation in 0..1 (see arrival_weight_excited)."""
