@@ -71,7 +71,10 @@ with a standard deviation, a validity flag and the stall margin.
      pitot scale or lift line looks like inside a window (strong turbulence: the module);
    - stall margin = alpha_aero - stall_alpha (rad; negative below the stall angle), the
      standard deviation of alpha_aero; ``stall_warning`` when alpha's 2-sigma upper bound
-     passes the stall angle.
+     passes the stall angle. Not gated by ``alpha_valid``, by choice: where alpha is
+     uncertain its band is wide and the warning comes at a lower alpha, which is what an
+     uncertain margin should do; a flag that silenced it there would hide the warning exactly
+     when the estimate cannot rule a stall out.
 
 ``beta_valid``: the estimate is valid and beta's standard deviation is at most
 ``Settings.beta_valid_std``: in straight flight the lateral wind is not observable, its

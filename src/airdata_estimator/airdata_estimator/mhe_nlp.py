@@ -62,6 +62,20 @@ from .settings import Settings
 
 NX, NP, NU, NE, NZ = model.NX, model.NP, model.NU, model.NETA_U, model.NZ
 
+# HPIPM's initial barrier parameter (its "speed" mode: 10). CasADi's HPIPM interface gives
+# every variable a box, the infinite ones at +-``inf`` (1e4 here), so the interior point
+# starts with the complementarity at mu0 and spends its iterations bringing it down to the
+# tolerance, although only p's bounds can ever bind. Measured 2026-12-18 (paper flight, 120
+# s, L = 20, one step a tick, interleaved in one process): the QP 0.44 -> 0.29 ms a tick with
+# 1e-4 (1e-2: 0.42, 1e-6 and 1e-8: 0.29), every output within 2e-10 of mu0 = 10; on 8
+# realistic `real` flights of 600 s (faults among them) within 1e-8, the CSV's precision.
+# 1e-10 is too small: the multipliers start so near zero that the step to the boundary
+# collapses and the estimate diverged (airspeed 6.5 m/s off). Where a bound on p is close
+# (gamma's upper bound set at 1.06 on an 8-12 m/s flight, an experiment), every HPIPM
+# setting tried (mu0 10, 1e-3, 1e-4, the "robust" mode) gives a different trajectory
+# (airspeed RMSE 1.09, 1.10, 1.26, 19 m/s): that problem is ill-posed, not this choice.
+HPIPM_MU0 = 1e-4
+
 
 def _parameters(L: int):
     """The symbols of one window's data and weights (the NLP parameter vector, in order)."""
@@ -354,7 +368,7 @@ class EliminatedNLP(_WindowNLP):
         hess = ca.Function("nlp_hess_l", [w, par, lam_f, lam_g], [lam_f * H],
                            ["x", "p", "lam_f", "lam_g"], ["hess_gamma_x_x"])
         qp = {"N": L, "nx": nx, "nu": nu, "ng": [0] * (L + 1), "inf": 1e4, "error_on_fail": False,
-              "hpipm": {"iter_max": 50, "warm_start": 0, "mode": "speed"}}
+              "hpipm": {"iter_max": 50, "warm_start": 0, "mode": "speed", "mu0": HPIPM_MU0}}
         options = {"qpsol": "hpipm", "qpsol_options": qp, "print_header": False, "print_iteration": False,
                    "print_status": False, "print_time": False, "error_on_fail": False, "calc_lam_p": False}
         # Both keep sqpmethod's line search. Without it (full steps, as Diehl et al.'s RTI) the
