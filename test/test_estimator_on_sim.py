@@ -106,6 +106,23 @@ def test_fast_solver_gives_the_ipopt_solution(solver_runs):
         np.testing.assert_allclose(fast[key][valid], ref[key][valid], atol=1e-5, err_msg=key)
 
 
+def test_fast_solver_gives_the_ipopt_solution_where_a_bound_binds():
+    """HPIPM's interior point starts at mu0 = 1e-4 (mhe_nlp.HPIPM_MU0), which matters only
+    where a bound binds: gamma free but bounded above at 0.98 (true 1.0), on the bound about 10 %
+    of the ticks. Measured over these 60 s: fast within 8.5e-5 m/s of ipopt (8.2e-5 with mu0 10),
+    angles within 1e-6 rad; bounds with a margin."""
+    samples = Simulator(load_airframe("x8"), get_scenario("paper"), SimConfig(seed=0)).run(60.0)
+    base = load_settings("default")
+    bound = {"p_max": base.p_max[:5] + (0.98,), "P0": base.P0[:8] + (1e-2,)}
+    ref, fast = (run_estimator(make_estimator("mhe", base.replace(solver=n, **bound)), samples) for n in ("ipopt", "fast"))
+    valid = ref["t"] >= 2.0
+    assert np.mean(ref["gamma"][valid] >= 0.98 - 1e-6) > 0.05  # the bound binds
+    assert np.all(fast["gamma"][valid] <= 0.98 + 1e-9)
+    for key, atol in (("airspeed", 5e-4), ("wind_n", 5e-4), ("wind_e", 5e-4), ("alpha_aero", 1e-5), ("beta", 1e-5),
+                      ("gamma", 5e-5), ("kclalpha", 1e-5)):
+        np.testing.assert_allclose(fast[key][valid], ref[key][valid], atol=atol, err_msg=key)
+
+
 def test_rti_stays_close_to_the_converged_solution(solver_runs):
     """One SQP step per tick tracks the converged solution: finite, and within a tolerance
     that catches a broken step (an RTI that does not move stays at the prior: alpha errors
