@@ -249,6 +249,14 @@ def output_uncertainty(e: Estimate, sample: Sample, s: Settings, lasting: np.nda
 CROSS_CHECK_EVERY = 1.0  # s between circle fits (each a least-squares solve over the span)
 
 
+def off_fit(was: bool, distance: float, fit_error: float, factor: float) -> bool:
+    """Is the steady wind off the circle fit, for the pitot monitor's suspicion of the lift line
+    (Settings.cross_check_suspect_factor)? A hysteresis: from ``was`` (the previous tick's
+    answer), on where ``distance`` (m/s, steady wind to fit) exceeds ``factor`` times
+    ``fit_error`` (m/s), off again once it is within ``fit_error``; NaN (no fit): off."""
+    return bool(distance > (fit_error if was else factor * fit_error))
+
+
 class AirDataEstimator:
     """The estimator named ``name`` (mhe, ekf) with the pitot monitor and the outputs' statistics."""
 
@@ -269,6 +277,8 @@ class AirDataEstimator:
         # for cross_check_span after it the steady wind is known to the fit's error, not its
         # covariance's; for pitot_bias_tau, the lift line to the pitot monitor is suspect
         self.last_pull_t = -math.inf
+        # the steady wind off the circle fit for the pitot monitor (Settings.cross_check_suspect_factor)
+        self.off_fit = False
         self.gust_mean = GustMean(settings.gust_mean_tau, settings.dt) if settings.gust_mean_tau > 0.0 else None
 
     def misfit(self, e: Estimate, sample: Sample) -> float:
@@ -391,11 +401,14 @@ class AirDataEstimator:
         if self.gust_mean is not None and e.valid:
             self.gust_mean.update(gust_offsets(e, sample, s))
         # the pitot monitor's lift_suspect, from the next tick: the steady wind off the circle
-        # fit (the lift line was learnt on a wrong airspeed; NaN without a fit: no), or, within
+        # fit (the lift line was learnt on a wrong airspeed; NaN without a fit: no; on beyond
+        # cross_check_suspect_factor times the fit's error, off within it), or, within
         # pitot_bias_tau of the pull moving that wind, the lift line drifting in full (still
         # being learnt again: the pull ends the first before the lift line is learnt)
         recently_pulled = sample.t - self.last_pull_t <= s.pitot_bias_tau
-        self.monitor.lift_suspect = self.cross_check_widening or (
+        self.off_fit = off_fit(self.off_fit, self.cross_check_distance, s.cross_check_fit_error,
+                               s.cross_check_suspect_factor)
+        self.monitor.lift_suspect = self.off_fit or (
             recently_pulled and s.lift_drifts and self.lift_drift >= 1.0)
         sd = output_uncertainty(e, sample, s, self.lasting)
         # as published (after the outputs: no double count); within cross_check_span of the pull

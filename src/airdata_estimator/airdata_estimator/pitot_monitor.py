@@ -44,7 +44,8 @@ of wind the MHE's is 1.7-3.7 m/s off when the monitor arms), the lift coefficien
 on a wrong airspeed, and the statistic reached 0.17-0.25 on healthy pitots (seeds 57, 61, 62,
 false faults of 23-365 s, the threshold at its fixed 0.15). The fixed threshold
 ``pitot_fault_threshold`` is then ``cross_check_fault_factor`` times larger
-(``lift_suspect``; in ``real`` also while the lift line drifts in full within
+(``lift_suspect``; in ``real`` "farther" from 1.5 times the fit's error on until within it,
+``cross_check_suspect_factor``, and also while the lift line drifts in full within
 ``pitot_bias_tau`` of the pull toward the circle fit moving the estimate, air_data.py: the
 pull makes the steady wind agree before the lift line is learnt again), and once the
 suspicion ends the factor relaxes to 1 over

@@ -139,6 +139,14 @@ class Settings:
     # the spread-based one) is this many times larger (pitot_monitor.py: the lift line was
     # learnt on a wrong airspeed), relaxing to 1 over pitot_bias_tau once it agrees. 1: off.
     cross_check_fault_factor: float = 1.0
+    # ... with a hysteresis: the lift line becomes suspect where the steady wind is farther
+    # from the fit than this many times cross_check_fit_error, and stays so until it is within
+    # the fit's error (1: suspect exactly while the covariance widens). The pull moves only the
+    # excess over the fit's error, so the distance settles just above it (1.09-1.12 m/s
+    # against 1.0 on 6 m/s flights), where a suspicion meant for 1.7-4.4 m/s held the doubled
+    # threshold for a fifth to a third of the flight and found pitot drifts 20 s late
+    # (docs/realistic-sensors-notes.md, "Drifts found late ...").
+    cross_check_suspect_factor: float = 1.0
     # ... and the estimate pulled toward the fit (circle_fit.pull_toward_fit), s (0: off, the
     # estimate unchanged): on each tick with a fit of the last second that is farther from the
     # estimate's steady wind than cross_check_fit_error, the estimator's steady wind moves
@@ -241,6 +249,8 @@ class Settings:
             raise SettingsError("'alpha_aero_std_floor' must be in [0, 0.2) rad")
         if not (0.0 <= self.cross_check_span <= 3600.0 and self.cross_check_fit_error >= 0.0):
             raise SettingsError("'cross_check_span' must be in [0, 3600] s and 'cross_check_fit_error' non-negative")
+        if not self.cross_check_suspect_factor >= 1.0:
+            raise SettingsError("'cross_check_suspect_factor' must be at least 1")
         if not self.cross_check_fault_factor >= 1.0:
             raise SettingsError("'cross_check_fault_factor' must be at least 1")
         if not self.cross_check_pull_tau >= 0.0:

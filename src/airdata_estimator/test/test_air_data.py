@@ -4,11 +4,11 @@ import math
 import numpy as np
 import pytest
 
-from airdata_estimator.air_data import AirDataEstimator, output_uncertainty, wind_covariance
+from airdata_estimator.air_data import AirDataEstimator, off_fit, output_uncertainty, wind_covariance
 from airdata_estimator import pitot_monitor
 from airdata_estimator.pitot_monitor import PitotMonitor, body_z_acceleration, slow_std
 from airdata_estimator.samples import Estimate, Sample, SolverInfo, rotation_nb
-from airdata_estimator.settings import load_settings
+from airdata_estimator.settings import SettingsError, load_settings
 
 K0, KA, GAMMA, ALPHA = 0.0118, 0.549, 1.1, 0.03
 OK = SolverInfo("test", True, "ok", 1, 0.0, 0.0)
@@ -546,3 +546,20 @@ def test_a_suspect_lift_lines_larger_threshold_relaxes_over_bias_tau():
     assert _run(m, [0.85] * 100, t0=360.0)[-1]
     m.lift_suspect = True  # suspect again: the full factor at once
     assert m.threshold == pytest.approx(0.2)
+
+
+def test_the_lift_line_is_suspect_from_the_factor_on_until_within_the_fit_error():
+    """off_fit (Settings.cross_check_suspect_factor): a hysteresis between fit_error and
+    factor * fit_error; with factor 1, exactly where the steady wind's covariance widens."""
+    walk = [0.5, 1.2, 1.6, 1.2, 1.01, 0.99, 1.2, float("nan")]
+    state, seen = False, []
+    for d in walk:
+        state = off_fit(state, d, 1.0, 1.5)
+        seen.append(state)
+    assert seen == [False, False, True, True, True, False, False, False]
+    assert [off_fit(w, d, 1.0, 1.0) for w in (False, True) for d in (0.99, 1.01)] == [False, True, False, True]
+    assert not off_fit(True, float("nan"), 1.0, 1.5)  # no fit: no suspicion
+    assert load_settings("real").cross_check_suspect_factor == 1.5
+    assert load_settings("default").cross_check_suspect_factor == 1.0
+    with pytest.raises(SettingsError, match="cross_check_suspect_factor"):
+        load_settings("default", cross_check_suspect_factor=0.5)

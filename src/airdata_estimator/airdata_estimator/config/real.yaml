@@ -197,3 +197,10 @@ cross_check_fault_factor: 2.0
 # that (two false faults on flights never chosen on without it, docs/realistic-sensors-notes.md,
 # "The estimate pulled toward the circle fit").
 cross_check_pull_tau: 10.0
+# The lift line suspect to the pitot monitor from 1.5 times the fit's error on, until within
+# it (settings.py). Chosen 2026-12-19 between 1 (before) and 1.5 as a hysteresis, after a
+# plain 1.5 (suspect only beyond it) had halved the drift delays on 16 training flights
+# (18.6 -> 10.0 s) but given seed 93 (W6 12) a false fault: with the hysteresis the same
+# 10.0 s on training, seed 93's suspicion kept (0 false ticks), and on 10 flights never
+# used (6 healthy with W6 = the wind at 10-12 m/s, 4 drifts) 11.6 -> 8.7 s with no false fault.
+cross_check_suspect_factor: 1.5
