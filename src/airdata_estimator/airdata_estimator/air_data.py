@@ -278,7 +278,7 @@ class AirDataEstimator:
         # covariance's; for pitot_bias_tau, the lift line to the pitot monitor is suspect
         self.last_pull_t = -math.inf
         # the steady wind off the circle fit for the pitot monitor (Settings.cross_check_suspect_factor)
-        self.off_fit = False
+        self._off_fit = False
         self.gust_mean = GustMean(settings.gust_mean_tau, settings.dt) if settings.gust_mean_tau > 0.0 else None
 
     def misfit(self, e: Estimate, sample: Sample) -> float:
@@ -406,9 +406,9 @@ class AirDataEstimator:
         # pitot_bias_tau of the pull moving that wind, the lift line drifting in full (still
         # being learnt again: the pull ends the first before the lift line is learnt)
         recently_pulled = sample.t - self.last_pull_t <= s.pitot_bias_tau
-        self.off_fit = off_fit(self.off_fit, self.cross_check_distance, s.cross_check_fit_error,
+        self._off_fit = off_fit(self._off_fit, self.cross_check_distance, s.cross_check_fit_error,
                                s.cross_check_suspect_factor)
-        self.monitor.lift_suspect = self.off_fit or (
+        self.monitor.lift_suspect = self._off_fit or (
             recently_pulled and s.lift_drifts and self.lift_drift >= 1.0)
         sd = output_uncertainty(e, sample, s, self.lasting)
         # as published (after the outputs: no double count); within cross_check_span of the pull
