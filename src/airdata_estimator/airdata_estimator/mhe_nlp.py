@@ -41,7 +41,19 @@ the converged p alone and the one-step x_0, within 0.3 % on beta and airspeed (a
 2.6 % lower); with the converged x_0 alone, one step's. So all of it is p at the window
 start, which the arrival cost then holds; the newest estimate itself is close after one
 step. Hence ``rti_extra_step_sigma`` (settings.py, the bench's ``rti-adaptive``): a second
-step only where the first moved p.
+step only where the first moved p. Measured 2026-12-19 (same flight, 200 s, one step from the
+same start as a converged solve): the remainder in p is second order in the step (a quadratic
+fit in the step's components explains 78-90 % of it, a linear one 5-7 %), half of it from the
+window start's turbulence x_0, which moves 0.04-0.06 m/s a tick between the shifted solution
+and the arrival mean x_hat (the converged x_0 sits at 0.57 of the way to x_hat at c = 1, 0.85
+at c = 4). Warm-starting x_0 part of the way there moves one step's loss through zero rather
+than removing it (alpha_aero, beta, airspeed against ``fast``): 0.4 of the way -6.8/+0.4/+0.6
+%, 0.5 +4.0/-0.6/-1.5, 0.6 +14.7/-1.6/-3.5, all the way +53/-4.7/-9.2; c / (c + 1) of it
++15.4/-1.8/-3.9; x_0 and eta_vt,0 minimised with the rest held (a block Newton step) +12.3/
+-1.5/-3.4; the whole trajectory moved with x_0 worse (+48 % alpha at half). Half of the way
+was within 5 % on two more flights (seed 2, 8 m/s W6 8: -4.2/+0.6/-0.9 against one step's
++0.9/+19.1/+17.7), but the band that passes on the bench flight is 0.4-0.5 wide at most and
+was found on it: not shipped.
 
 The input noise is also a variable at the newest sample (where eq. 25 sums it over the
 intervals only), so that every measurement is predicted from a corrected input.
