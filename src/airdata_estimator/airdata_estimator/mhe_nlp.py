@@ -53,7 +53,13 @@ than removing it (alpha_aero, beta, airspeed against ``fast``): 0.4 of the way -
 -1.5/-3.4; the whole trajectory moved with x_0 worse (+48 % alpha at half). Half of the way
 was within 5 % on two more flights (seed 2, 8 m/s W6 8: -4.2/+0.6/-0.9 against one step's
 +0.9/+19.1/+17.7), but the band that passes on the bench flight is 0.4-0.5 wide at most and
-was found on it: not shipped.
+was found on it: not shipped. The feedback itself is the paper's arrival cost (eq. 31-46
+propagate the window's solution at its start): with the arrival taken instead from the
+previous arrival mean and the dropped sample (a filtering update, as in Kuehn et al.'s
+real-time MHE, an experiment), one step gives the converged solution of that estimator to
+1e-4 (alpha_aero 1.7185 against 1.7182 deg), but that estimator is far worse: alpha_aero 1.72
+against 0.22 deg, airspeed +22 %. What makes the paper's MHE accurate is what carries one
+step's remainder from window to window.
 
 The input noise is also a variable at the newest sample (where eq. 25 sums it over the
 intervals only), so that every measurement is predicted from a corrected input.
