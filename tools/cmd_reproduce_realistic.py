@@ -89,12 +89,14 @@ def estimate_and_score(path, settings, skip: float, fault_at: float | None = Non
     ev = evaluate(cols, truth, skip, fault_at=fault_at)
     late = cols["t"] >= 200.0
     return {"rmse": ev.rmse, "baselines": ev.baselines, "coverage": ev.coverage, "beta_valid": ev.beta_valid,
-            "wind_valid": ev.wind_valid, "alpha_valid": ev.alpha_valid, "pitot_fault": ev.pitot_fault, "coefficients": ev.coefficients,
+            "wind_valid": ev.wind_valid, "alpha_valid": ev.alpha_valid,
+            "airspeed_valid": ev.airspeed_valid, "pitot_fault": ev.pitot_fault, "coefficients": ev.coefficients,
             "gamma_after_200s": float(np.median(cols["gamma"][late])) if late.any() else None}
 
 
 FLAGS = {"beta_deg": ("beta_valid", "deg"), "wind_n_mps": ("wind_valid", "n_mps"), "wind_e_mps": ("wind_valid", "e_mps"),
-         "alpha_aero_deg": ("alpha_valid", "aero_deg"), "alpha_wind_deg": ("alpha_valid", "wind_deg")}
+         "alpha_aero_deg": ("alpha_valid", "aero_deg"), "alpha_wind_deg": ("alpha_valid", "wind_deg"),
+         "airspeed_mps": ("airspeed_valid", "mps")}
 
 
 def _earns_its_place(r: dict, key: str) -> bool:
@@ -170,7 +172,7 @@ def main(args: argparse.Namespace) -> int:
           + (f"; the simulated steady wind has no {' or '.join(lacks)} component, so per axis no wind is exact there)"
              if lacks else ")"))
     print()
-    for flag in ("beta_valid", "alpha_valid", "wind_valid"):
+    for flag in ("beta_valid", "alpha_valid", "wind_valid", "airspeed_valid"):
         shares = [100 * r[flag]["share_valid"] for r in acc if r.get(flag)]
         if shares:
             print(f"{flag} on {_mean_sd(shares)} % of the ticks")

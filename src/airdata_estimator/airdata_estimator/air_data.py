@@ -25,6 +25,10 @@ with a standard deviation, a validity flag and the stall margin.
    With ``Settings.cross_check_pull_tau`` (``real``) the estimator is also pulled toward a
    fresh fit from the next tick on: its steady wind by dt / tau of the excess, gamma by the
    same fraction (circle_fit.pull_toward_fit);
+3b. one course (``Settings.gamma_observable_heading``; ``real``): until the heading has swept
+   that range since the start or a reset, the covariance takes gamma's variance about its
+   prior along the ambiguity of gamma and the steady wind along the course
+   (``with_unswept_heading``); the estimate is unchanged;
 4. the standard deviations are propagated to first order from the estimate's covariance of
    (x, p) and the sensor noise; the AHRS error is not in the estimation model, so its
    standard deviation (``Settings.attitude_std``) is added where it acts:
@@ -84,7 +88,9 @@ most ``Settings.wind_valid_std`` (0.5 m/s). The same unseen lateral gust (at lea
 along body y; sigma_v = 0.138 W6 at 100 m) keeps it down in turbulence above about W6 = 3.5
 m/s: there the gust part of the total wind is not known to 0.5 m/s, and along the wings not
 better than doing nothing. The steady wind is not flagged by it. ``alpha_valid``: the estimate is valid and alpha_aero's
-standard deviation is at most ``Settings.alpha_valid_std`` (2 deg).
+standard deviation is at most ``Settings.alpha_valid_std`` (2 deg). ``airspeed_valid``: the
+estimate is valid and the airspeed's standard deviation is at most
+``Settings.airspeed_valid_std`` (1.5 m/s): with 3b, not before the heading has swept.
 
 Divergence: the estimator never publishes a non-finite estimate, and it starts again from its
 prior (a fresh estimator, ``resets`` counted, ``reset_reason`` said) when its estimate is not
@@ -107,17 +113,17 @@ import numpy as np
 from .circle_fit import CircleFit, disagreement_covariance, pull_toward_fit
 from .estimators import make_estimator
 from .gust_mean import GustMean, gust_offsets, lift_drift_fraction, lift_line_q
-from .model import evaluate
+from .model import NP, NX, evaluate
 from .pitot_monitor import PitotMonitor
 from .samples import (COLUMNS, Estimate, Sample, input_vector, measurement_vector, model_sample, rotation_nb,
-                      with_imu_pitch_offset)
+                      with_imu_pitch_offset, wrap_angle)
 from .settings import Settings
 
 WIND_STD_COLUMNS = ("wind_n_std", "wind_e_std", "wind_d_std")  # the total wind's (NED, m/s)
 # the outputs' columns in the order they were added (older estimate CSVs end after a group)
 OUTPUT_COLUMN_GROUPS = (("airspeed_std", "alpha_aero_std", "alpha_wind_std", "beta_std", "pitot_fault", "beta_valid",
                          "stall_margin", "stall_margin_std", "stall_warning"), WIND_STD_COLUMNS, ("wind_valid",),
-                        ("alpha_valid",))
+                        ("alpha_valid",), ("airspeed_valid",))
 OUTPUT_COLUMNS = sum(OUTPUT_COLUMN_GROUPS, ())
 ALL_COLUMNS = COLUMNS + OUTPUT_COLUMNS  # an estimate row then its outputs (AirData.full_row)
 
@@ -138,13 +144,14 @@ class AirData:
     stall_warning: bool
     wind_valid: bool  # the total wind: valid and its horizontal standard deviation <= wind_valid_std
     alpha_valid: bool  # valid and alpha_aero's standard deviation <= alpha_valid_std
+    airspeed_valid: bool  # valid and the airspeed's standard deviation <= airspeed_valid_std
 
     def row(self) -> list[float]:
         """The values of OUTPUT_COLUMNS."""
         return [self.airspeed_std, self.alpha_aero_std, self.alpha_wind_std, self.beta_std,
                 float(self.pitot_fault), float(self.beta_valid), self.stall_margin, self.stall_margin_std,
                 float(self.stall_warning), *np.sqrt(np.diag(self.wind_cov)), float(self.wind_valid),
-                float(self.alpha_valid)]
+                float(self.alpha_valid), float(self.airspeed_valid)]
 
     def full_row(self) -> list[float]:
         """The values of ALL_COLUMNS."""
@@ -182,6 +189,29 @@ def with_cross_check(e: Estimate, fit_wind_ne: np.ndarray | None, fit_error: flo
     cov = np.array(e.cov, float)
     cov[3:5, 3:5] += extra
     return dataclasses.replace(e, cov=cov)
+
+
+def with_unswept_heading(e: Estimate, sample: Sample, prior: float, prior_std: float, share: float) -> Estimate:
+    """``e`` with gamma's variance about its prior added along the ambiguity of one course
+    (Settings.gamma_observable_heading), times ``share`` (0..1: how far the heading is from
+    having swept that range). Eq. 24's pitot row holds u_r = gamma m (m the reading), and along
+    the heading psi a steady-wind change dv_s = -m t dgamma (t = (cos psi, sin psi), north and
+    east) leaves it, so nothing but the priors places the estimate along
+    a = (-m t, 1) on (v_s,n, v_s,e, gamma): the rank-one term share s^2 a a' widens the
+    airspeed, the steady and total wind along the course and gamma together, with their
+    correlation. s^2 = prior_std^2 + (gamma - prior)^2: gamma's prior variance, and as far as
+    the estimate has moved from its prior (``prior``), that distance too, since on one course
+    it moved there on the steady wind's tight prior, not on information (in a 10 m/s tailwind
+    gamma 1.82 of 1.13)."""
+    if share <= 0.0 or not e.valid:
+        return e
+    gamma = float(e.p[5])
+    m = sample.pitot if math.isfinite(sample.pitot) else e.airspeed / max(gamma, 1e-3)
+    yaw = sample.euler[2]
+    a = np.zeros(NX + NP)
+    a[NX + 0], a[NX + 1], a[NX + 5] = -m * math.cos(yaw), -m * math.sin(yaw), 1.0
+    var = prior_std ** 2 + (gamma - prior) ** 2
+    return dataclasses.replace(e, cov=np.array(e.cov, float) + share * var * np.outer(a, a))
 
 
 def horizontal_std(cov: np.ndarray) -> float:
@@ -280,6 +310,8 @@ class AirDataEstimator:
         # the steady wind off the circle fit for the pitot monitor (Settings.cross_check_suspect_factor)
         self._off_fit = False
         self.gust_mean = GustMean(settings.gust_mean_tau, settings.dt) if settings.gust_mean_tau > 0.0 else None
+        self._yaw = math.nan  # rad, the newest heading, unwrapped since the start or a reset
+        self._yaw_low = self._yaw_high = math.nan  # its range since then (gamma_observable_heading)
 
     def misfit(self, e: Estimate, sample: Sample) -> float:
         """d of the module docstring at the newest sample."""
@@ -299,6 +331,7 @@ class AirDataEstimator:
         self.last_pull_t = -math.inf
         if self.gust_mean is not None:
             self.gust_mean.reset()
+        self._yaw = self._yaw_low = self._yaw_high = math.nan
 
     def _diverged(self, e: Estimate, sample: Sample) -> str:
         """Why the estimator must start again, or ''."""
@@ -335,6 +368,12 @@ class AirDataEstimator:
                 self.core.shift(step)
                 self.last_pull_t = sample.t
         return with_cross_check(e, self.circle_fit.wind_ne, self.s.cross_check_fit_error)
+
+    def heading_swept(self, yaw: float) -> float:
+        """The heading range since the start or the last reset, rad, with ``yaw`` (rad) the newest."""
+        self._yaw = yaw if math.isnan(self._yaw) else self._yaw + wrap_angle(yaw - self._yaw)
+        self._yaw_low, self._yaw_high = np.nanmin([self._yaw_low, self._yaw]), np.nanmax([self._yaw_high, self._yaw])
+        return float(self._yaw_high - self._yaw_low)
 
     def cross_check_status(self) -> tuple[bool, str]:
         """(widening, message) for diagnostics: is the steady wind's covariance being widened
@@ -398,6 +437,9 @@ class AirDataEstimator:
             e = self.core.step(core_sample)  # the fresh prior's first (invalid) estimate: finite
         self.last = e
         e = self._cross_checked(e, sample, fault)
+        if s.gamma_observable_heading > 0.0:  # one course: gamma known no better than its prior
+            unswept = max(0.0, 1.0 - self.heading_swept(sample.euler[2]) / s.gamma_observable_heading)
+            e = with_unswept_heading(e, sample, s.p0[5], math.sqrt(s.P0[NX + 5]), unswept)
         if self.gust_mean is not None and e.valid:
             self.gust_mean.update(gust_offsets(e, sample, s))
         # the pitot monitor's lift_suspect, from the next tick: the steady wind off the circle
@@ -424,4 +466,5 @@ class AirDataEstimator:
             stall_margin=margin, stall_margin_std=sd["alpha_aero"],
             stall_warning=bool(e.valid and margin + 2.0 * sd["alpha_aero"] > 0.0),
             wind_valid=bool(e.valid and horizontal_std(sd["wind_cov"]) <= s.wind_valid_std),
-            alpha_valid=bool(e.valid and sd["alpha_aero"] <= s.alpha_valid_std))
+            alpha_valid=bool(e.valid and sd["alpha_aero"] <= s.alpha_valid_std),
+            airspeed_valid=bool(e.valid and sd["airspeed"] <= s.airspeed_valid_std))

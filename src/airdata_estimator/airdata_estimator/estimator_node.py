@@ -437,7 +437,7 @@ class EstimatorNode(Node):
         air.wind_steady_covariance = cov_enu(P[3:6, 3:6])
         air.wind_turbulent_covariance = cov_enu(P[0:3, 0:3])
         air.wind_covariance = cov_enu(out.wind_cov)
-        air.airspeed_valid = bool(est.valid)
+        air.airspeed_valid = out.airspeed_valid  # the airspeed's std within airspeed_valid_std (air_data.py)
         air.alpha_valid = out.alpha_valid  # falls where alpha_aero's std exceeds alpha_valid_std (air_data.py)
         air.wind_valid = out.wind_valid  # the total wind's horizontal std within wind_valid_std (air_data.py)
         air.beta_valid = out.beta_valid  # falls where the lateral wind is not observable (air_data.py)

@@ -11,8 +11,8 @@ Where the estimate has standard deviations (air_data.OUTPUT_COLUMNS, the steady 
 the coverage of the 2-sigma band is the share of evaluated ticks whose error is within
 2 standard deviations (about 95 % if the standard deviation is right). Sideslip is also
 scored on the ticks flagged ``beta_valid`` only, against the baseline on the same ticks, both
-alphas on the ticks flagged ``alpha_valid``, and the total wind's north and east components on
-the ticks flagged ``wind_valid``.
+alphas on the ticks flagged ``alpha_valid``, the total wind's north and east components on
+the ticks flagged ``wind_valid``, and the airspeed on the ticks flagged ``airspeed_valid``.
 With a ``pitot_fault`` column and the log's ``true_pitot`` (what a healthy pitot would read),
 pitot faults are scored: a fault is visible from the first second in which the reading
 (mean over 1 s) is off the healthy reading by more than ``VISIBLE_MPS`` or missing; detection
@@ -88,12 +88,14 @@ class Evaluation:
     pitot_fault: dict[str, float | None] = dataclasses.field(default_factory=dict)
     wind_valid: dict[str, float] = dataclasses.field(default_factory=dict)
     alpha_valid: dict[str, float] = dataclasses.field(default_factory=dict)
+    airspeed_valid: dict[str, float] = dataclasses.field(default_factory=dict)
 
     def as_json(self) -> dict:
         return {"skip_s": self.skip_s, "rmse": self.rmse, "baselines": self.baselines,
                 "coefficients": self.coefficients, "ticks_evaluated": self.n_ticks,
                 "coverage_2sigma": self.coverage, "beta_valid": self.beta_valid, "pitot_fault": self.pitot_fault,
-                "wind_valid": self.wind_valid, "alpha_valid": self.alpha_valid}
+                "wind_valid": self.wind_valid, "alpha_valid": self.alpha_valid,
+                "airspeed_valid": self.airspeed_valid}
 
 
 def _on_flagged(flag: np.ndarray, keep: np.ndarray, err: dict, base: dict, names: dict[str, str]) -> dict[str, float]:
@@ -169,6 +171,8 @@ def evaluate(est: dict[str, np.ndarray], truth: dict[str, np.ndarray], skip_s: f
     alpha_valid = (_on_flagged(est["alpha_valid"], keep, err, base, {"alpha_aero_deg": "aero_deg",
                                                                      "alpha_wind_deg": "wind_deg"})
                    if "alpha_valid" in est else {})
+    airspeed_valid = (_on_flagged(est["airspeed_valid"], keep, err, base, {"airspeed_mps": "mps"})
+                      if "airspeed_valid" in est else {})
     if "true_pitot" in tr:
         ur = tr["true_airspeed"] * np.cos(tr["true_alpha"]) * np.cos(tr["true_beta"])
         healthy = keep & (np.abs(tr["pitot"] - tr["true_pitot"]) < VISIBLE_MPS)
@@ -182,7 +186,7 @@ def evaluate(est: dict[str, np.ndarray], truth: dict[str, np.ndarray], skip_s: f
     series = {"t": t, **{f"err_{k}": v for k, v in err.items()}, "wind_err_body": body_err.reshape(-1, 3),
               **{k: est[k] for k in ("kcl0", "kclalpha", "gamma", "kcl0_std", "kclalpha_std", "gamma_std")}}
     return Evaluation(skip_s, rmse, baselines, coefficients, int(keep.sum()), series, coverage, beta_valid,
-                      pitot_fault, wind_valid, alpha_valid)
+                      pitot_fault, wind_valid, alpha_valid, airspeed_valid)
 
 
 def _pitot_fault_scores(t, est, tr, err, fault_at: float | None = None) -> dict[str, float | None]:
@@ -235,7 +239,8 @@ def format_table(ev: Evaluation, label: str = "estimate") -> str:
                                       ("alpha_valid", ev.alpha_valid, "alpha",
                                        (("alpha_aero ", "aero_deg", "deg"), ("alpha_wind ", "wind_deg", "deg"))),
                                       ("wind_valid", ev.wind_valid, "the total wind",
-                                       (("n ", "n_mps", "m/s"), ("e ", "e_mps", "m/s")))):
+                                       (("n ", "n_mps", "m/s"), ("e ", "e_mps", "m/s"))),
+                                      ("airspeed_valid", ev.airspeed_valid, "airspeed", (("", "mps", "m/s"),))):
         if scores:
             lines.append(_flagged_line(flag, scores, what, parts))
     if ev.pitot_fault:

@@ -94,7 +94,7 @@ import math
 
 import numpy as np
 
-from .samples import Estimate, Sample, rotation_nb
+from .samples import Estimate, Sample, rotation_nb, slow_std
 from .settings import Settings
 
 MIN_LOAD = 2.0  # m/s^2: below this |f_z| the lift says little about the airspeed
@@ -105,16 +105,6 @@ G = 9.81  # m/s^2
 # training flights (at 3 times, seed 20's blocked pitot was cleared once for 52 s), a healthy
 # one's 0.5 at the median
 CLEAR_FACTOR = 5.0
-
-
-def slow_std(x: np.ndarray, n_mean: int) -> float:
-    """The standard deviation of the n_mean-sample running means of ``x`` less the part white
-    noise explains (its variance from successive differences, divided by n_mean), floored at 0:
-    how much ``x`` moves slowly. The noise part cancels a white-noise series's to about
-    sqrt(2 / len(x)) of its variance."""
-    means = np.convolve(x, np.ones(n_mean) / n_mean, mode="valid")
-    noise = 0.5 * float(np.mean(np.diff(x) ** 2))
-    return math.sqrt(max(float(np.var(means, ddof=1)) - noise / n_mean, 0.0))
 
 
 def body_z_acceleration(sample: Sample) -> float:

@@ -53,6 +53,16 @@ def heading_range(yaw) -> float:
     return high - low
 
 
+def slow_std(x: np.ndarray, n_mean: int) -> float:
+    """The standard deviation of the n_mean-sample running means of ``x`` less the part white
+    noise explains (its variance from successive differences, divided by n_mean), floored at 0:
+    how much ``x`` moves slowly. The noise part cancels a white-noise series's to about
+    sqrt(2 / len(x)) of its variance."""
+    means = np.convolve(x, np.ones(n_mean) / n_mean, mode="valid")
+    noise = 0.5 * float(np.mean(np.diff(x) ** 2))
+    return math.sqrt(max(float(np.var(means, ddof=1)) - noise / n_mean, 0.0))
+
+
 def fz_gate(s, residual: float) -> float:
     """Settings.fz_huber_k: the factor on a sample's f_z variance. A residual r = f_z - h_fz
     (predicted from the newest estimate when the sample enters the window) beyond k sigma

@@ -50,6 +50,14 @@ class Settings:
     # None: a constant c = arrival_weight, as the paper.
     arrival_weight_excited: float | None = None
     excitation_yaw_range: float = 0.1745  # rad (10 deg)
+    # The lift line's own excitation (ours, 2026-12-19; 0: off): a turn excites the wind but
+    # not the lift, and in calm air a steady turn holds alpha constant, so with the turn's
+    # c = 1 K*C_L0 and K*C_Lalpha slid along the line of the mean lift, K*C_Lalpha toward 0.
+    # Excitation: the window's f_z slow standard deviation (0.5-s means, its white noise
+    # removed) over lift_excitation_fz, clipped to 0..1; the arrival weight along the
+    # direction that keeps the mean lift (only that one) is arrival_weight_at of the smaller
+    # of it and the heading's excitation (mhe.py, MHE._lift_weighting; real.yaml: why 0.5).
+    lift_excitation_fz: float = 0.0  # m/s^2
     # W6, the wind speed 6 m above ground that sets the turbulence intensity (eq. 11-12):
     # a number (m/s), or "auto": the horizontal steady-wind speed of the current estimate,
     # floored at turbulence_w6_min (the paper used the simulator's value, 6 m/s).
@@ -127,6 +135,13 @@ class Settings:
     # wind_steady covariance, the estimate CSV's wind_s_n_std and wind_s_e_std) and across the
     # flight path (body y) to the total wind's and beta's. 0: off.
     wind_s_std_floor: float = 0.0
+    # Until the heading has swept this range since the start (or a reset), rad (0: off; ours,
+    # 2026-12-19): flying one course, the pitot row of eq. 24 holds gamma times the reading
+    # plus the steady wind along the course to the ground speed, and nothing tells the two
+    # apart, so gamma and that wind are known no better than gamma's prior (P0's entry 9).
+    # The covariance as used by every output (air_data.with_unswept_heading) takes gamma's
+    # prior variance along that ambiguity, times 1 - the range swept / this, floored at 0.
+    gamma_observable_heading: float = 0.0  # rad
     # Cross-check of the steady wind (circle_fit.py, air_data.with_cross_check): a least-squares
     # wind-triangle fit over the last cross_check_span seconds (s; 0: off) once they hold a full
     # circle; where the estimate's steady wind is farther from it than cross_check_fit_error
@@ -159,6 +174,10 @@ class Settings:
     # any direction) exceeds this: mostly the lateral gust no sensor sees (air_data.py). 0.5 m/s
     # is the accuracy the realistic-sensors issue asks of the horizontal wind.
     wind_valid_std: float = 0.5
+    # m/s: airspeed_valid falls when the airspeed's standard deviation exceeds this (ours,
+    # 2026-12-19): mostly where one course leaves gamma unknown (gamma_observable_heading).
+    # 1.5 m/s is what the realistic-sensors issue asks of the airspeed during a pitot fault.
+    airspeed_valid_std: float = 1.5
     # Pitot monitor (pitot_monitor.py): e = Va_pitot / Va_lift - 1 smoothed over tau (s), minus its
     # long-term mean (over bias_tau, s; the running mean of the checks until it has bias_tau s of
     # them, held within +-threshold): above the threshold for fault_time (s) declares a fault,
@@ -267,7 +286,7 @@ class Settings:
             raise SettingsError("'wind_s_std_floor' must be in [0, 10) m/s")
         if any(not v >= 0.0 for v in self.attitude_std):
             raise SettingsError("'attitude_std' must be non-negative")
-        for name in ("beta_valid_std", "alpha_valid_std", "wind_valid_std", "pitot_fault_threshold", "pitot_fault_tau", "pitot_bias_tau",
+        for name in ("beta_valid_std", "alpha_valid_std", "wind_valid_std", "airspeed_valid_std", "pitot_fault_threshold", "pitot_fault_tau", "pitot_bias_tau",
                      "pitot_clear_time", "pitot_frozen_window", "pitot_frozen_min_motion"):
             if not getattr(self, name) > 0.0:
                 raise SettingsError(f"'{name}' must be positive")
@@ -275,6 +294,10 @@ class Settings:
             raise SettingsError("'divergence_threshold' must be non-negative (0: off), 'divergence_time' positive")
         if not self.fz_huber_k >= 0.0:
             raise SettingsError("'fz_huber_k' must be non-negative (0: off)")
+        if not self.gamma_observable_heading >= 0.0:
+            raise SettingsError("'gamma_observable_heading' must be non-negative (0: off), rad")
+        if not self.lift_excitation_fz >= 0.0:
+            raise SettingsError("'lift_excitation_fz' must be non-negative (0: off), m/s^2")
         if not self.turbulence_mean_tau >= 0.0:
             raise SettingsError("'turbulence_mean_tau' must be non-negative (0: off)")
         if not 0.0 <= self.gamma_jacobian_weight <= 1.0:

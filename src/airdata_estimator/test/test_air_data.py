@@ -1,4 +1,5 @@
 """The pitot monitor and the outputs' standard deviations (air_data.py, pitot_monitor.py)."""
+import dataclasses
 import math
 
 import numpy as np
@@ -6,8 +7,8 @@ import pytest
 
 from airdata_estimator.air_data import AirDataEstimator, off_fit, output_uncertainty, wind_covariance
 from airdata_estimator import pitot_monitor
-from airdata_estimator.pitot_monitor import PitotMonitor, body_z_acceleration, slow_std
-from airdata_estimator.samples import Estimate, Sample, SolverInfo, rotation_nb
+from airdata_estimator.pitot_monitor import PitotMonitor, body_z_acceleration
+from airdata_estimator.samples import Estimate, Sample, SolverInfo, rotation_nb, slow_std
 from airdata_estimator.settings import SettingsError, load_settings
 
 K0, KA, GAMMA, ALPHA = 0.0118, 0.549, 1.1, 0.03
@@ -563,3 +564,54 @@ def test_the_lift_line_is_suspect_from_the_factor_on_until_within_the_fit_error(
     assert load_settings("default").cross_check_suspect_factor == 1.0
     with pytest.raises(SettingsError, match="cross_check_suspect_factor"):
         load_settings("default", cross_check_suspect_factor=0.5)
+
+
+@pytest.mark.parametrize("yaw", [0.0, 0.7, -2.5])
+def test_one_course_widens_gamma_and_the_wind_along_it_but_not_what_the_pitot_row_holds(yaw):
+    """with_unswept_heading: gamma's variance grows by share (prior_std^2 + (gamma - prior)^2),
+    the steady wind's along the heading by m^2 times that, across it not at all, and the
+    combination the pitot row fixes (gamma m + t . v_s, t the heading) not at all; share 0 or
+    an invalid estimate: unchanged."""
+    from airdata_estimator.air_data import with_unswept_heading
+    e = _estimate(10.0)
+    sample = dataclasses.replace(_sample(10.0), euler=(0.0, ALPHA, yaw))
+    m, share, prior, prior_std = sample.pitot, 0.6, 1.0, 0.1
+    wide = with_unswept_heading(e, sample, prior, prior_std, share)
+    extra = wide.cov - e.cov
+    var = share * (prior_std ** 2 + (GAMMA - prior) ** 2)
+    t = np.array([math.cos(yaw), math.sin(yaw)])
+    along, across = np.zeros(9), np.zeros(9)
+    along[3:5], across[3:5] = t, (-t[1], t[0])
+    held = np.zeros(9)
+    held[3:5], held[8] = t, m
+    assert extra[8, 8] == pytest.approx(var, rel=1e-12)
+    assert along @ extra @ along == pytest.approx(m ** 2 * var, rel=1e-12)
+    assert across @ extra @ across == pytest.approx(0.0, abs=1e-12)
+    assert held @ extra @ held == pytest.approx(0.0, abs=1e-9)
+    assert np.array_equal(with_unswept_heading(e, sample, prior, prior_std, 0.0).cov, e.cov)
+    invalid = _estimate(10.0, valid=False)
+    assert np.array_equal(with_unswept_heading(invalid, sample, prior, prior_std, share).cov, invalid.cov)
+
+
+def test_the_heading_range_is_swept_since_the_start_across_the_wrap():
+    air = AirDataEstimator("mhe", load_settings("real"))
+    for yaw in (3.0, -3.0, 2.9, -2.8):  # 3.0 -> -3.0 is +0.28 rad across the wrap
+        swept = air.heading_swept(yaw)
+    assert swept == pytest.approx(2.0 * math.pi - 2.8 - 2.9, abs=1e-9)  # unwrapped: 2.9 .. 2 pi - 2.8
+
+
+def test_airspeed_valid_falls_until_the_heading_has_swept_and_where_its_std_exceeds_the_limit():
+    """airspeed_valid: valid with the airspeed's standard deviation within airspeed_valid_std;
+    on one course with gamma free (real's P0: sigma 0.1) that std is about V sigma = 1.8 m/s
+    until the heading sweeps gamma_observable_heading; its column in the estimate row."""
+    from airdata_estimator.air_data import OUTPUT_COLUMNS
+    for overrides, expected in (({}, True), ({"airspeed_valid_std": 1e-3}, False),
+                                ({"gamma_observable_heading": math.pi, "P0": [1e-5] * 3 + [1e-2] * 2 + [1e-5] * 2 + [3e-3, 1e-2]},
+                                 False)):
+        air = AirDataEstimator("mhe", load_settings("default", **overrides))
+        outs = [air.step(_sample(0.1 * k)) for k in range(30)]
+        assert not outs[0].airspeed_valid
+        last = outs[-1]
+        assert last.estimate.valid and last.airspeed_valid == expected, overrides
+        assert (last.airspeed_std <= air.s.airspeed_valid_std) == expected
+        assert last.row()[OUTPUT_COLUMNS.index("airspeed_valid")] == float(expected)

@@ -125,3 +125,21 @@ def test_a_fault_that_never_shows_but_is_found_says_so():
     f = ev.pitot_fault
     assert f["visible_from_s"] is None and f["detected_at_s"] == pytest.approx(170.0) and f["delay_s"] is None
     assert "pitot fault never visible, detected at 170.0 s" in format_table(ev)
+
+
+def test_airspeed_is_scored_on_the_airspeed_valid_ticks_beside_the_raw_pitot_there():
+    est, truth = _series()
+    n = est["t"].size
+    truth["pitot"] = np.full(n, 19.0)  # the raw pitot 1 m/s high
+    off = np.arange(n) < n // 2  # the estimate 3 m/s off on the first half, which alone is flagged invalid
+    est["airspeed"] = np.where(off, 21.0, 18.0)
+    est["airspeed_valid"] = (~off).astype(float)
+    ev = evaluate(est, truth, skip_s=100.0)
+    a = ev.airspeed_valid
+    keep = est["t"] >= 100.0 - 1e-9
+    assert a["share_valid"] == pytest.approx((keep & ~off).sum() / keep.sum())
+    assert a["rmse_valid_mps"] == pytest.approx(0.0, abs=1e-9) and a["baseline_valid_mps"] == pytest.approx(1.0)
+    assert "airspeed_valid on 75 % of the ticks; there airspeed RMSE 0.000 m/s against the baseline's 1.000" in format_table(ev)
+    assert ev.as_json()["airspeed_valid"] == a
+    del est["airspeed_valid"]
+    assert evaluate(est, truth).airspeed_valid == {}

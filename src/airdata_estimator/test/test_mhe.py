@@ -98,3 +98,25 @@ def test_the_auto_pitot_jacobian_takes_kappa_from_the_turbulence_and_the_sensors
         assert float(f(vec, g)) == pytest.approx(expected, rel=1e-9)
         kappas.append(k)
     assert kappas[0] == pytest.approx(0.14, abs=0.005) and kappas[1] == pytest.approx(0.24, abs=0.005)
+
+
+@pytest.mark.parametrize("alpha", [0.0, 0.05, -0.1])
+def test_holding_the_lift_line_weighs_only_the_direction_that_keeps_the_mean_lift(alpha):
+    """hold_lift_line: along d = (-alpha, 1) in (K*C_L0, K*C_Lalpha) the weight is ``factor``
+    times P_inv's; along the mean lift m = (1, alpha) and every other state and parameter
+    nothing changes (m . d = 0); the result stays symmetric positive definite."""
+    from airdata_estimator.mhe import NP, NX, hold_lift_line
+
+    rng = np.random.default_rng(3)
+    A = rng.normal(size=(NX + NP, NX + NP))
+    P_inv = A @ A.T + 0.1 * np.eye(NX + NP)
+    held = hold_lift_line(P_inv, 20.0, alpha)
+    d, m = np.zeros(NX + NP), np.zeros(NX + NP)
+    d[NX + 3:NX + 5], m[NX + 3:NX + 5] = (-alpha, 1.0), (1.0, alpha)
+    assert d @ held @ d == pytest.approx(20.0 * (d @ P_inv @ d), rel=1e-12)
+    assert m @ held @ m == pytest.approx(m @ P_inv @ m, rel=1e-12)
+    others = [i for i in range(NX + NP) if i not in (NX + 3, NX + 4)]
+    np.testing.assert_allclose(held[np.ix_(others, others)], P_inv[np.ix_(others, others)], rtol=1e-14)
+    np.testing.assert_allclose(held, held.T, rtol=1e-14)
+    assert np.all(np.linalg.eigvalsh(held) > 0.0)
+    np.testing.assert_array_equal(hold_lift_line(P_inv, 1.0, alpha), P_inv)

@@ -44,6 +44,9 @@ float64[9] wind_turbulent_covariance
 # covered by wind_valid. alpha_valid falls where alpha_aero's standard deviation exceeds
 # alpha_valid_std (2 deg): in strong turbulence, where the estimate owes a lasting part of
 # alpha to a gust (estimator setting gust_mean_tau), the lift line may be that far off.
+# airspeed_valid falls where the airspeed's standard deviation exceeds airspeed_valid_std
+# (1.5 m/s): with the real preset, until the heading has swept 180 deg since the start, since
+# on one course the pitot scale and the wind along it cannot be told apart.
 bool airspeed_valid
 bool alpha_valid
 bool beta_valid

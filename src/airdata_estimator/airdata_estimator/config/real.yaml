@@ -50,6 +50,34 @@ collocation_degree: 5
 arrival_weight: 20.0
 arrival_weight_excited: 1.0
 excitation_yaw_range: 0.1745
+# The lift line's own excitation (settings.py lift_excitation_fz, mhe.py MHE._lift_weighting),
+# m/s^2 (2026-12-19): found on flights never chosen on. In calm or light air (W6 0-1) with
+# realistic GNSS noise the turn's c = 1 let K*C_Lalpha slide to about 0 along the line of the
+# mean lift during the paper flight's long steady circles (their f_z barely moves: its slow
+# standard deviation 0-0.15 m/s^2, median, against 0.5 in W6 = 3 and about 1.0 in W6 = 6):
+# alpha_valid fell on 20 % of the ticks and alpha_aero lost to "no wind" (3.2, 1.7, 1.7 deg
+# RMSE on seeds 204, 209, 83 against 0.8-0.9). The cause is the GNSS velocity noise (with
+# 0.001 m/s: 0.6 deg); it does not happen with the paper's sensors. 0.5: the W6 = 3 level, set
+# before any run. Only the direction that keeps the mean lift at the newest alpha is held
+# (with both coefficients held the ALFA flight's glide reset the estimator, its wind 50 %
+# further from ArduPilot's). After 100 s, mean: those 3 flights 2.20 -> 0.54 deg, airspeed
+# 0.120 -> 0.137 m/s; never chosen on, 4 flights in 0-4 m/s with W6 0.5-2 (seeds 210-213)
+# 1.73 -> 0.45 deg (each now beats "no wind", 0.84-1.11), airspeed 0.137 -> 0.133; W6 = 6
+# (seeds 20-29) 0.472 -> 0.471 deg, 0.212 -> 0.213 m/s; ALFA 0.82 / 0.84 m/s from ArduPilot's
+# wind (0.83 / 0.85 before). docs/realistic-sensors-notes.md, "The lift line in calm air".
+lift_excitation_fz: 0.5
+# One course (settings.py gamma_observable_heading, air_data.with_unswept_heading), rad: until
+# the heading has swept 180 deg since the start, gamma and the steady wind along the course
+# are one unknown (eq. 24's pitot row holds gamma times the reading plus that wind), placed by
+# the priors alone; their covariance takes gamma's prior variance (P0's 0.01) plus gamma's
+# distance from its prior squared along that ambiguity, fading linearly with the range swept
+# (2026-12-19, set before any run: 180 deg is the least sweep that sees the wind from three
+# directions). The estimate is unchanged; airspeed_valid (airspeed_valid_std, 1.5 m/s) falls
+# while the airspeed's standard deviation is wider. Measured (docs/realistic-sensors-notes.md,
+# "One course"): straight flights never chosen on, 600 s, after 100 s, airspeed 2-sigma
+# coverage 0.00-0.39 -> 1.00 where the wind blew along the course; the paper flight's first
+# 100 s (seed 20) 0.74 -> 1.00; after 100 s unchanged (its circles start at 40 s).
+gamma_observable_heading: 3.1416
 x0: [0.0, 0.0, 0.0]
 p0: [0.0, 0.0, 0.0, 0.01, 0.0, 1.0]
 P0: [1.0e-5, 1.0e-5, 1.0e-5, 1.0e-2, 1.0e-2, 1.0e-5, 1.0e-5, 3.0e-3, 1.0e-2]   # eq. 55 with gamma free (sigma 0.1)
