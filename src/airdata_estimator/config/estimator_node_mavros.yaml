@@ -3,7 +3,7 @@ estimator_node:
   ros__parameters:
     profile: mavros
     estimator: mhe
-    config: default
+    config: real              # a real aircraft's sensors (README "Realistic sensors"; on ALFA 0.82 / 0.84 m/s from ArduPilot's wind against default's 1.03 / 1.22)
     input_delay: 0.2          # GNSS velocity arrives at ~5 Hz through mavros
     max_age: 0.6
     air_density: 1.225
