@@ -55,7 +55,7 @@ excitation_yaw_range: 0.1745
 # realistic GNSS noise the turn's c = 1 let K*C_Lalpha slide to about 0 along the line of the
 # mean lift during the paper flight's long steady circles (their f_z barely moves: its slow
 # standard deviation 0-0.15 m/s^2, median, against 0.5 in W6 = 3 and about 1.0 in W6 = 6):
-# alpha_valid fell on 20 % of the ticks and alpha_aero lost to "no wind" (3.2, 1.7, 1.7 deg
+# alpha_valid fell on 15-20 % of the ticks and alpha_aero lost to "no wind" (3.2, 1.7, 1.7 deg
 # RMSE on seeds 204, 209, 83 against 0.8-0.9). The cause is the GNSS velocity noise (with
 # 0.001 m/s: 0.6 deg); it does not happen with the paper's sensors. 0.5: the W6 = 3 level, set
 # before any run. Only the direction that keeps the mean lift at the newest alpha is held
