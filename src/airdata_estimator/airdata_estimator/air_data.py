@@ -371,8 +371,11 @@ class AirDataEstimator:
 
     def heading_swept(self, yaw: float) -> float:
         """The heading range since the start or the last reset, rad, with ``yaw`` (rad) the newest."""
-        self._yaw = yaw if math.isnan(self._yaw) else self._yaw + wrap_angle(yaw - self._yaw)
-        self._yaw_low, self._yaw_high = np.nanmin([self._yaw_low, self._yaw]), np.nanmax([self._yaw_high, self._yaw])
+        if math.isnan(self._yaw):
+            self._yaw = self._yaw_low = self._yaw_high = yaw
+        else:
+            self._yaw += wrap_angle(yaw - self._yaw)
+            self._yaw_low, self._yaw_high = min(self._yaw_low, self._yaw), max(self._yaw_high, self._yaw)
         return float(self._yaw_high - self._yaw_low)
 
     def cross_check_status(self) -> tuple[bool, str]:

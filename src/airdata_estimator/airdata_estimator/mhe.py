@@ -72,25 +72,19 @@ def _ukf_map(s: Settings) -> BufferedCall:
     return BufferedCall(f)
 
 
-def hold_direction(P_inv: np.ndarray, factor: float, d: np.ndarray) -> np.ndarray:
-    """The inverse arrival covariance (NX + NP, NX + NP) with its weight along the direction
-    ``d`` (NX + NP,) multiplied by ``factor``: P_inv + (factor - 1) (d' P_inv d) d d' / |d|^4,
-    unchanged along every direction orthogonal to d in the Euclidean sense."""
-    d = np.asarray(d, float) / np.linalg.norm(d)
-    return P_inv + (factor - 1.0) * float(d @ P_inv @ d) * np.outer(d, d)
-
-
 def hold_lift_line(P_inv: np.ndarray, factor: float, alpha: float) -> np.ndarray:
-    """P_inv with its weight along the lift line's unexcited direction multiplied by
-    ``factor``: eq. 1's f_z = -Va^2 (K*C_L0 + K*C_Lalpha alpha) tells the mean lift
-    K*C_L0 + K*C_Lalpha alpha, and only a window whose alpha moves tells the two apart. In a
-    steady turn in calm air nothing moves alpha, and with the turn's arrival weight c = 1 the
-    noise slid them along the mean lift's line, K*C_Lalpha toward 0. The direction
-    d = (-alpha, 1) in (K*C_L0, K*C_Lalpha) keeps the mean lift at ``alpha`` (rad, the newest
-    estimate's), so the data still moves the mean lift freely (a glide, a new trim)."""
+    """The inverse arrival covariance (NX + NP, NX + NP) with its weight along the lift line's
+    unexcited direction multiplied by ``factor``: eq. 1's f_z = -Va^2 (K*C_L0 + K*C_Lalpha
+    alpha) tells the mean lift K*C_L0 + K*C_Lalpha alpha, and only a window whose alpha moves
+    tells the two apart. In a steady turn in calm air nothing moves alpha, and with the turn's
+    arrival weight c = 1 the noise slid them along the mean lift's line, K*C_Lalpha toward 0.
+    The unit direction d along (-alpha, 1) in (K*C_L0, K*C_Lalpha) keeps the mean lift at
+    ``alpha`` (rad, the newest estimate's), so the data still moves the mean lift freely (a
+    glide, a new trim): P_inv + (factor - 1) (d' P_inv d) d d'."""
     d = np.zeros(NX + NP)
     d[NX + 3:NX + 5] = (-alpha, 1.0)
-    return hold_direction(P_inv, factor, d)
+    d /= np.linalg.norm(d)
+    return P_inv + (factor - 1.0) * float(d @ P_inv @ d) * np.outer(d, d)
 
 
 class MHE:
@@ -137,21 +131,21 @@ class MHE:
         fz = np.array([item[1][0] for item in self.window])
         return min(1.0, slow_std(fz, max(1, int(round(0.5 * self.s.rate)))) / self.s.lift_excitation_fz)
 
-    def _lift_weighting(self, P_inv: np.ndarray, c: float, alpha: float) -> np.ndarray:
+    def _lift_weighting(self, P_inv: np.ndarray, c: float, heading: float, u_tilde: np.ndarray,
+                        fz: float) -> np.ndarray:
         """P_inv with the lift line held where the window does not excite it
-        (Settings.lift_excitation_fz): its unexcited direction's weight raised from ``c`` to
-        arrival_weight_at(min(heading's, lift's excitation)) (hold_lift_line)."""
+        (Settings.lift_excitation_fz): its unexcited direction's weight raised from ``c`` (of the
+        heading's excitation ``heading``) to arrival_weight_at(min(heading's, lift's
+        excitation)) (hold_lift_line), about alpha from the wind triangle (eq. 2) of the newest
+        estimate with this sample's input ``u_tilde`` and ``fz``."""
         if self.s.lift_excitation_fz <= 0.0:
             return P_inv
-        c_lift = self.s.arrival_weight_at(min(self.excitation(), self.lift_excitation()))
-        return hold_lift_line(P_inv, c_lift / c, alpha) if c_lift > c else P_inv
-
-    def _alpha_newest(self, u_tilde: np.ndarray, fz: float) -> float:
-        """alpha from the wind triangle (eq. 2), rad, of the newest estimate with this sample's input."""
-        if self.s.lift_excitation_fz <= 0.0:
-            return 0.0
+        c_lift = self.s.arrival_weight_at(min(heading, self.lift_excitation()))
+        if c_lift <= c:
+            return P_inv
         x, p = self._last
-        return float(model.evaluate("outputs", x, u_tilde, p, fz)[2])
+        alpha = float(model.evaluate("outputs", x, u_tilde, p, fz)[2])
+        return hold_lift_line(P_inv, c_lift / c, alpha)
 
     def _R(self) -> np.ndarray:
         q_max = max(abs(item[3]) for item in self.window)
@@ -251,8 +245,9 @@ class MHE:
         Z = np.array([item[1] for item in self.window]).T
         P_inv = np.linalg.inv(self.P_hat)
         P_inv = 0.5 * (P_inv + P_inv.T)
-        c = self.s.arrival_weight_at(self.excitation())
-        P_inv = self._lift_weighting(P_inv, c, self._alpha_newest(u_tilde, sample.fz))
+        heading = self.excitation()
+        c = self.s.arrival_weight_at(heading)
+        P_inv = self._lift_weighting(P_inv, c, heading, u_tilde, sample.fz)
         R_inv = (1.0 / R)[:, None] / np.array([item[5] for item in self.window]).T
         Wu_inv = 1.0 / np.array([item[4] for item in self.window]).T
         par = parameters(U, Z, self.x_hat, self.p_hat, P_inv, R_inv, Wu_inv, c, self.s.w6(self.p_hat[0:3]))

@@ -140,7 +140,8 @@ class Settings:
     # plus the steady wind along the course to the ground speed, and nothing tells the two
     # apart, so gamma and that wind are known no better than gamma's prior (P0's entry 9).
     # The covariance as used by every output (air_data.with_unswept_heading) takes gamma's
-    # prior variance along that ambiguity, times 1 - the range swept / this, floored at 0.
+    # prior variance plus its distance from the prior squared along that ambiguity, times
+    # 1 - the range swept / this, floored at 0.
     gamma_observable_heading: float = 0.0  # rad
     # Cross-check of the steady wind (circle_fit.py, air_data.with_cross_check): a least-squares
     # wind-triangle fit over the last cross_check_span seconds (s; 0: off) once they hold a full
