@@ -82,10 +82,19 @@ was 0.056 with the 20-s window, 0.030 with 14 s, at 42-61 s into the flight, whe
 autopilot levels off; with the pitch rate taken out, 0.094 with 16 s.) Where it
 moves (that slow standard deviation at least ``pitot_frozen_min_motion``) and the reading
 does not (the ratio below ``pitot_frozen_ratio`` for ``pitot_frozen_time`` seconds), the
-pitot is declared faulty ("frozen"); once the ratio is back above CLEAR_FACTOR (5) times
-that while the air moves, for ``pitot_clear_time`` seconds, it is healthy again. In calm air
-nothing moves the aircraft and the check keeps its last decision: a frozen reading cannot be told
-from a steady airspeed there. It uses no estimate, so it runs from the first full window on.
+pitot is declared faulty ("frozen"), unless the reading explains the GNSS velocity along
+body x (:func:`kinematic_misfit` below ``pitot_frozen_min_misfit``: with some scale, offset and
+steady wind fitted over the same window, what the reading leaves of it moves less than that).
+Manoeuvres flown at a held airspeed move the body-z acceleration too: the sysid scenario's
+elevator doublets by 0.18-0.25 m/s^2 in calm air, where a healthy reading looked frozen on
+every flight until 2026-12-19 (seeds 222-227, 2-4 false detections each); there the reading
+explains the ground velocity to 0.049 m/s or better, and a frozen one cannot once the
+airspeed moves (in W6 = 6 the blocked readings of seeds 20-29 left 0.057-0.8 m/s). A frozen
+reading that explains it in calm air is right: the airspeed has not moved. Once the ratio is back above
+CLEAR_FACTOR (5) times ``pitot_frozen_ratio`` while the air moves, for ``pitot_clear_time``
+seconds, the pitot is healthy again. In calm air nothing moves the aircraft and the check keeps
+its last decision: a frozen reading cannot be told from a steady airspeed there. It uses no
+estimate, so it runs from the first full window on.
 """
 from __future__ import annotations
 
@@ -119,21 +128,37 @@ def body_z_acceleration(sample: Sample) -> float:
     return sample.fz + G * math.cos(pitch) * math.cos(roll) + sample.q * u_body
 
 
+def kinematic_misfit(pitot: np.ndarray, axis: np.ndarray, n_mean: int) -> float:
+    """How much of the ground velocity along body x the reading leaves unexplained, m/s: the
+    slow standard deviation (``slow_std``) of the least-squares residual of
+    u^b = a u_r^m + b + w_n x_n + w_e x_e over the window, i.e. with any scale and offset of
+    the reading and any steady horizontal wind (x_n, x_e: body x's north and east components).
+    ``pitot`` (n,) readings, m/s; ``axis`` (n, 3) rows (u^b over ground m/s, x_n, x_e)."""
+    design = np.column_stack([pitot, np.ones(len(pitot)), axis[:, 1], axis[:, 2]])
+    coef, *_ = np.linalg.lstsq(design, axis[:, 0], rcond=None)
+    return slow_std(axis[:, 0] - design @ coef, n_mean)
+
+
 class FrozenCheck:
     """Does the pitot reading still move with the air (module docstring)? ``add`` per sample;
     ``ratio`` (the reading's slow standard deviation over the body-z acceleration's, m/s per
-    m/s^2) and ``moving`` (the air moves the aircraft enough to judge) are recomputed once a
-    second from a full window."""
+    m/s^2), ``moving`` (the air moves the aircraft enough to judge), ``misfit``
+    (:func:`kinematic_misfit`, m/s) and ``explained`` (it is below ``pitot_frozen_min_misfit``)
+    are recomputed once a second from a full window."""
 
     def __init__(self, settings: Settings):
         n = max(2, int(round(settings.pitot_frozen_window * settings.rate)))
         self.n_mean = max(1, int(round(settings.rate)))
         self.min_motion = settings.pitot_frozen_min_motion
+        self.min_misfit = settings.pitot_frozen_min_misfit
         self._pitot: collections.deque = collections.deque(maxlen=n)
         self._accel: collections.deque = collections.deque(maxlen=n)  # body_z_acceleration, m/s^2
+        self._axis: collections.deque = collections.deque(maxlen=n)  # (u^b over ground, x_n, x_e)
         self._since = 0  # samples since the last computation
         self.ratio = math.nan
         self.moving = False
+        self.misfit = math.nan  # kinematic_misfit of the window, m/s
+        self.explained = False  # the reading explains the ground velocity (misfit below min_misfit)
 
     def add(self, sample: Sample) -> None:
         """One sample (a missing reading, or one without a finite acceleration, is not added:
@@ -143,12 +168,17 @@ class FrozenCheck:
             return
         self._pitot.append(sample.pitot)
         self._accel.append(accel)
+        x_body = rotation_nb(*sample.euler)[0]  # body x in NED
+        self._axis.append((float(x_body @ np.asarray(sample.v_ned, float)), x_body[0], x_body[1]))
         self._since += 1
         if len(self._pitot) == self._pitot.maxlen and self._since >= self.n_mean:
             self._since = 0
             motion = slow_std(np.array(self._accel), self.n_mean)
             self.moving = motion >= self.min_motion
-            self.ratio = slow_std(np.array(self._pitot), self.n_mean) / max(motion, 1e-9)
+            pitot = np.array(self._pitot)
+            self.ratio = slow_std(pitot, self.n_mean) / max(motion, 1e-9)
+            self.misfit = kinematic_misfit(pitot, np.array(self._axis), self.n_mean)
+            self.explained = self.misfit < self.min_misfit
 
 
 class PitotMonitor:
@@ -234,7 +264,7 @@ class PitotMonitor:
         if self.frozen:  # moving with the air again?
             change, hold = check.ratio >= CLEAR_FACTOR * s.pitot_frozen_ratio, s.pitot_clear_time
         else:
-            change, hold = check.ratio < s.pitot_frozen_ratio, s.pitot_frozen_time
+            change, hold = check.ratio < s.pitot_frozen_ratio and not check.explained, s.pitot_frozen_time
         self._frozen_time = self._frozen_time + s.dt if change else 0.0
         if self._frozen_time >= hold - 1e-9:
             self.frozen, self._frozen_time = not self.frozen, 0.0

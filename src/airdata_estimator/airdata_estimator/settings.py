@@ -221,6 +221,16 @@ class Settings:
     pitot_frozen_window: float = 16.0
     pitot_frozen_min_motion: float = 0.2
     pitot_frozen_time: float = 2.0
+    # ... and only where the reading does not explain the GNSS velocity along body x
+    # (pitot_monitor.kinematic_misfit: the slow standard deviation of what a least-squares fit
+    # of scale, offset and a steady horizontal wind over the same window leaves, m/s) by at
+    # least pitot_frozen_min_misfit (0: no such condition). Added 2026-12-19: on the sysid
+    # scenario in calm air the elevator doublets move the body-z acceleration 0.18-0.25 m/s^2
+    # while the airspeed is held, and a healthy reading looked frozen on every flight (seeds
+    # 222-227: 2-4 false detections, 870-1620 of 4800 ticks); there a healthy reading's misfit
+    # is at most 0.049 m/s (0.097 over all the ticks), a blocked one's in W6 = 6 0.057-0.8
+    # (seeds 20-29). 0.07 is between; 0.10 finds seed 21's blocked pitot 9 s later.
+    pitot_frozen_min_misfit: float = 0.07
     # IMU-to-airframe pitch offset, rad (samples.with_imu_pitch_offset): how far the IMU's x
     # axis points above the airframe's reference axis (a configured mounting angle; not
     # estimated: in the model it is the same as a constant alpha offset, which K*C_L0 absorbs).
@@ -313,8 +323,9 @@ class Settings:
             raise SettingsError("'gnss_velocity_latency' must be in [0, 1] s")
         if not (self.pitot_fault_time >= 0.0 and self.pitot_monitor_start >= 0.0 and self.pitot_fault_sigmas >= 0.0):
             raise SettingsError("'pitot_fault_time', 'pitot_monitor_start' and 'pitot_fault_sigmas' must be non-negative")
-        if not (self.pitot_frozen_ratio >= 0.0 and self.pitot_frozen_time >= 0.0):
-            raise SettingsError("'pitot_frozen_ratio' (0: off) and 'pitot_frozen_time' must be non-negative")
+        if not (self.pitot_frozen_ratio >= 0.0 and self.pitot_frozen_time >= 0.0 and self.pitot_frozen_min_misfit >= 0.0):
+            raise SettingsError("'pitot_frozen_ratio' (0: off), 'pitot_frozen_time' and 'pitot_frozen_min_misfit' (0: off) "
+                                "must be non-negative")
         if self.rti_iterations < 1:
             raise SettingsError("'rti_iterations' must be at least 1")
         if not self.rti_extra_step_sigma >= 0.0:

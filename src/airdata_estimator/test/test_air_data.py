@@ -7,7 +7,7 @@ import pytest
 
 from airdata_estimator.air_data import AirDataEstimator, off_fit, output_uncertainty, wind_covariance
 from airdata_estimator import pitot_monitor
-from airdata_estimator.pitot_monitor import PitotMonitor, body_z_acceleration
+from airdata_estimator.pitot_monitor import PitotMonitor, body_z_acceleration, kinematic_misfit
 from airdata_estimator.samples import Estimate, Sample, SolverInfo, rotation_nb, slow_std
 from airdata_estimator.settings import SettingsError, load_settings
 
@@ -223,7 +223,61 @@ def test_a_held_airspeed_through_pull_ups_is_not_called_frozen(monkeypatch):
     assert not fly(m).any() and not m._frozen_check.moving
     monkeypatch.setattr(pitot_monitor, "body_z_acceleration",  # the turn's load factor only
                         lambda s: s.fz + 9.81 * math.cos(s.euler[1]) / math.cos(s.euler[0]))
-    assert fly(PitotMonitor(load_settings("default"))).any()
+    # (without the kinematic condition, which would also pass it: the reading explains the GNSS)
+    assert fly(PitotMonitor(load_settings("default", pitot_frozen_min_misfit=0.0))).any()
+
+
+def test_kinematic_misfit_is_what_scale_offset_and_steady_wind_leave_of_the_ground_velocity():
+    """Circling at 6 deg/s in a steady 5 m/s wind, u^b over ground = u_r + w . x_body: a reading
+    u_r / 1.15 + 0.3 explains it exactly (misfit 0); a reading frozen while the airspeed swings
+    0.5 m/s (period 10 s) leaves that swing (its 1-s means: -2 %)."""
+    t = 0.1 * np.arange(160)
+    yaw = math.radians(6.0) * t
+    x_n, x_e = np.cos(yaw), np.sin(yaw)
+    u_r = 18.0 + 0.5 * np.sin(2 * math.pi * t / 10.0)
+    ground = u_r + 5.0 * (0.6 * x_n + 0.8 * x_e)
+    axis = np.column_stack([ground, x_n, x_e])
+    assert kinematic_misfit(u_r / 1.15 + 0.3, axis, 10) == pytest.approx(0.0, abs=1e-6)
+    frozen = np.full(160, 18.0 / 1.15 + 0.3) + np.random.default_rng(2).normal(0.0, 0.15, 160)
+    assert kinematic_misfit(frozen, axis, 10) == pytest.approx(0.5 / math.sqrt(2.0) * 0.98, rel=0.2)
+
+
+def _doublets(monitor, n, t0=0.0, frozen_at=None, speed_step=0.0, noise=0.05, seed=4):
+    """n 10 Hz samples, level flight north in calm air with elevator doublets (every 6 s, the
+    lift 2 m/s^2 up for 0.5 s and down for 0.5 s: the body-z acceleration moves about 0.3
+    m/s^2 in 1-s means) at a held 18 m/s, plus ``speed_step`` m/s from 20 s after t0 on
+    (reached over 5 s); the reading follows the airspeed, or from sample ``frozen_at`` on stays."""
+    rng = np.random.default_rng(seed)
+    flags, held = [], None
+    for i in range(n):
+        t = t0 + 0.1 * i
+        phase = (t % 6.0) / 0.5
+        push = 2.0 if phase < 1.0 else (-2.0 if phase < 2.0 else 0.0)
+        va = 18.0 + speed_step * min(max((t - t0 - 20.0) / 5.0, 0.0), 1.0)
+        reading = va * math.cos(ALPHA) / GAMMA
+        if frozen_at is not None and i >= frozen_at:
+            held = reading if held is None else held
+            reading = held
+        fz = -9.81 * math.cos(ALPHA) - push
+        sample = Sample(t, fz, 0.0, (va * math.cos(ALPHA), 0.0, va * math.sin(ALPHA)),
+                        (0.0, ALPHA, 0.0), reading + rng.normal(0.0, noise), 100.0)
+        flags.append(monitor.update(sample, _estimate(t)))
+    return np.array(flags)
+
+
+def test_doublets_at_a_held_airspeed_are_not_taken_for_a_frozen_reading():
+    """The manoeuvre moves the body-z acceleration and not the airspeed: a healthy reading barely
+    moves and looks frozen against it (so without the kinematic condition it is called frozen),
+    but it explains the GNSS velocity along body x. A reading frozen before the airspeed steps
+    up 2 m/s does not, and is found once the step is in the window."""
+    m = PitotMonitor(load_settings("default"))
+    assert not _doublets(m, 600).any()
+    assert m._frozen_check.moving and m._frozen_check.ratio < 0.04 and m._frozen_check.explained
+    assert _doublets(PitotMonitor(load_settings("default", pitot_frozen_min_misfit=0.0)), 600).any()
+    m = PitotMonitor(load_settings("default"))
+    frozen = _doublets(m, 600, frozen_at=0, speed_step=2.0)
+    assert not frozen[:200].any() and frozen[-1]  # right while the airspeed is held, found after
+    assert 20.0 < 0.1 * int(np.argmax(frozen)) < 30.0 and m.status.startswith("frozen")
 
 
 def test_a_steady_reading_in_calm_air_is_not_called_frozen():
