@@ -105,3 +105,31 @@ def test_in_calm_air_the_lift_line_holds_through_steady_circles(tmp_path):
     m = json.loads(metrics.read_text())
     assert m["rmse"]["alpha_aero_deg"] < m["baselines"]["alpha_aero_deg"]
     assert m["alpha_valid"]["share_valid"] >= 0.95
+
+
+def test_in_strong_wind_and_light_turbulence_a_measured_w6_keeps_the_airspeed(tmp_path):
+    """11.3 m/s of wind in light turbulence (W6 2.2), realistic sensors, 400 s: ``auto`` takes
+    W6 = the estimated steady wind (about 11), the estimator believes in gusts that are not there
+    and gamma drifts 4 % high (measured on this flight: 1.171 against the effective 1.128;
+    airspeed 0.56 m/s RMSE after 100 s, its 2-sigma band covering 80 % of the ticks). With
+    ``turbulence_w6: measured`` (W6 = 10 RMS of the estimated vertical turbulence,
+    turbulence_meter.py): 0.12 m/s, gamma 1.130, covered throughout."""
+    flight = tmp_path / "flight.csv"
+    r = airdata("simulate", "--sensors", "realistic", "--duration", "400", "--seed", "410", "--wind-speed", "11.3",
+                "--wind-from", "252", "--w6", "2.2", "--out", str(flight))
+    assert r.returncode == 0, r.stderr
+    real = (ROOT / "src/airdata_estimator/airdata_estimator/config/real.yaml").read_text()
+    assert "\nturbulence_w6: auto\n" in real
+    measured = tmp_path / "measured.yaml"
+    measured.write_text(real.replace("\nturbulence_w6: auto\n", "\nturbulence_w6: measured\n"))
+    m = {}
+    for config in ("real", str(measured)):
+        est, metrics = tmp_path / "est.csv", tmp_path / "m.json"
+        r = airdata("estimate", str(flight), "--config", config, "--out", str(est))
+        assert r.returncode == 0, r.stderr
+        r = airdata("evaluate", str(est), "--truth", str(flight), "--json", str(metrics))
+        assert r.returncode == 0, r.stderr
+        m[config] = json.loads(metrics.read_text())
+    auto, meas = m["real"], m[str(measured)]
+    assert meas["rmse"]["airspeed_mps"] < 0.5 * auto["rmse"]["airspeed_mps"]
+    assert meas["rmse"]["airspeed_mps"] <= 0.2 and meas["coverage_2sigma"]["airspeed_mps"] >= 0.95

@@ -118,6 +118,7 @@ from .pitot_monitor import PitotMonitor
 from .samples import (COLUMNS, Estimate, Sample, input_vector, measurement_vector, model_sample, rotation_nb,
                       with_imu_pitch_offset, wrap_angle)
 from .settings import Settings
+from .turbulence_meter import MeasuredW6
 
 WIND_STD_COLUMNS = ("wind_n_std", "wind_e_std", "wind_d_std")  # the total wind's (NED, m/s)
 # the outputs' columns in the order they were added (older estimate CSVs end after a group)
@@ -220,10 +221,11 @@ def horizontal_std(cov: np.ndarray) -> float:
     return math.sqrt(max(float(np.linalg.eigvalsh(np.asarray(cov, float)[:2, :2])[-1]), 0.0))
 
 
-def output_uncertainty(e: Estimate, sample: Sample, s: Settings, lasting: np.ndarray | None = None) -> dict[str, float]:
+def output_uncertainty(e: Estimate, sample: Sample, s: Settings, lasting: np.ndarray | None = None,
+                       w6: float | None = None) -> dict[str, float]:
     """First-order standard deviations of airspeed, both alphas and beta (module docstring);
     ``lasting``: the lasting gust offsets (d_Va m/s, d_alpha_aero rad, d_alpha_wind rad) of
-    gust_mean.py, added in quadrature (None: none)."""
+    gust_mean.py, added in quadrature (None: none); ``w6``: the measured W6 (Settings.w6)."""
     d_va, d_alpha_aero, d_alpha_wind = (0.0, 0.0, 0.0) if lasting is None else (float(v) for v in lasting)
     sample = with_imu_pitch_offset(sample, s.imu_pitch_offset)  # the airframe's attitude
     C_w = wind_covariance(e.cov)
@@ -236,7 +238,7 @@ def output_uncertainty(e: Estimate, sample: Sample, s: Settings, lasting: np.nda
     ub = (R @ v_ned)[0]
     C_wb = R @ C_w @ R.T  # the total wind's covariance in body axes
     C_b = C_wb + sd_gnss2 * np.eye(3)  # covariance of v_r in body axes (the GNSS noise is isotropic)
-    sigma_v = float(evaluate("sigma", sample.h, s.w6(e.p[0:3]))[1])
+    sigma_v = float(evaluate("sigma", sample.h, s.w6(e.p[0:3], w6))[1])
     C_beta = C_b.copy()
     lateral = s.wind_s_std_floor ** 2  # the steady wind's unseen error across the flight path
     C_beta[1, 1] = max(C_beta[1, 1], sigma_v ** 2 + sd_gnss2) + lateral  # + the unobserved lateral gust
@@ -312,6 +314,14 @@ class AirDataEstimator:
         self.gust_mean = GustMean(settings.gust_mean_tau, settings.dt) if settings.gust_mean_tau > 0.0 else None
         self._yaw = math.nan  # rad, the newest heading, unwrapped since the start or a reset
         self._yaw_low = self._yaw_high = math.nan  # its range since then (gamma_observable_heading)
+        # turbulence_w6 measured: W6 from the estimate's vertical turbulence (kept across resets)
+        self.turbulence = MeasuredW6(settings.turbulence_w6_tau, settings.dt) if settings.turbulence_w6 == "measured" else None
+
+    @property
+    def w6_measured(self) -> float | None:
+        """The measured W6, m/s (turbulence_meter.MeasuredW6); None unless turbulence_w6 is measured
+        and there has been a valid estimate."""
+        return None if self.turbulence is None else self.turbulence.value
 
     def misfit(self, e: Estimate, sample: Sample) -> float:
         """d of the module docstring at the newest sample."""
@@ -319,7 +329,7 @@ class AirDataEstimator:
         u = input_vector(sample)
         r = measurement_vector(sample, u) - evaluate("h", e.x, u, e.p)
         terms = r ** 2 / np.asarray(self.s.R_normal)
-        sigma = np.maximum(evaluate("sigma", sample.h, self.s.w6(e.p[0:3])), 0.05)
+        sigma = np.maximum(evaluate("sigma", sample.h, self.s.w6(e.p[0:3], self.w6_measured)), 0.05)
         return max(float(terms.mean() if pitot_ok else terms[0]), float(np.max((e.x / sigma) ** 2)))
 
     def _reset(self, why: str) -> None:
@@ -433,12 +443,16 @@ class AirDataEstimator:
         if self.s.lift_drifts:  # from the lasting gust as of the last tick
             self.core.Q = np.diag(lift_line_q(np.asarray(s.Q), s.lift_drift_Q, self.lasting[1], s.lift_drift_alpha))
         core_sample = dataclasses.replace(sample, pitot=math.nan) if fault else sample
+        self.core.w6_measured = self.w6_measured
         e = self.core.step(core_sample)
         why = self._diverged(e, core_sample)
         if why:
             self._reset(why)
+            self.core.w6_measured = self.w6_measured
             e = self.core.step(core_sample)  # the fresh prior's first (invalid) estimate: finite
         self.last = e
+        if self.turbulence is not None:
+            self.turbulence.update(e, s.w6(e.p[0:3]))
         e = self._cross_checked(e, sample, fault)
         if s.gamma_observable_heading > 0.0:  # one course: gamma known no better than its prior
             unswept = max(0.0, 1.0 - self.heading_swept(sample.euler[2]) / s.gamma_observable_heading)
@@ -455,7 +469,7 @@ class AirDataEstimator:
                                s.cross_check_suspect_factor)
         self.monitor.lift_suspect = self._off_fit or (
             recently_pulled and s.lift_drifts and self.lift_drift >= 1.0)
-        sd = output_uncertainty(e, sample, s, self.lasting)
+        sd = output_uncertainty(e, sample, s, self.lasting, self.w6_measured)
         # as published (after the outputs: no double count); within cross_check_span of the pull
         # moving the estimator, at least the fit's error (the estimate is then the fit's)
         pulled_lately = sample.t - self.last_pull_t <= s.cross_check_span

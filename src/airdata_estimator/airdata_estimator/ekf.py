@@ -50,6 +50,7 @@ class EKF:
         self.state = np.concatenate([settings.x0, settings.p0]).astype(float)
         self.P = np.diag(settings.P0).astype(float)
         self.Q = np.diag(settings.Q).astype(float)  # (9, 9) per tick, eq. 56; the wrapper may change it (air_data.py)
+        self.w6_measured: float | None = None  # m/s, Settings.w6's measured W6; the wrapper sets it (air_data.py)
         self.lo = np.concatenate([[-np.inf] * 3, settings.p_min])
         self.hi = np.concatenate([[np.inf] * 3, settings.p_max])
         self._q_recent: collections.deque = collections.deque(maxlen=settings.window + 1)
@@ -69,7 +70,7 @@ class EKF:
         z = measurement_vector(sample, u)
         self._q_recent.append(abs(sample.q))
         if self._u_prev is not None:  # predict over the interval from the previous sample
-            nxt, F, G = self._predict(self.state, self._u_prev, np.zeros(9), self.s.w6(self.state[3:6]))
+            nxt, F, G = self._predict(self.state, self._u_prev, np.zeros(9), self.s.w6(self.state[3:6], self.w6_measured))
             self.state = nxt.ravel()
             self.P = F @ self.P @ F.T + G @ self.Q @ G.T
         R = np.diag(self.s.R_maneuver if max(self._q_recent) >= self.s.q_threshold else self.s.R_normal)

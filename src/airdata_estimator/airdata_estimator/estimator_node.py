@@ -540,6 +540,8 @@ class EstimatorNode(Node):
             s.values = [KeyValue(key="solve_time_ms", value=f"{1e3 * est.solver.solve_time:.2f}"),
                         KeyValue(key="iterations", value=str(est.solver.iterations)),
                         KeyValue(key="excitation", value=f"{self._excitation():.2f}"),
+                        # the turbulence intensity in use (turbulence_w6: a number, auto or measured)
+                        KeyValue(key="w6_mps", value=f"{self.estimator.s.w6(est.p[0:3], self.estimator.w6_measured):.2f}"),
                         KeyValue(key="latency_median_ms", value=f"{1e3 * float(np.median(self.latencies)):.2f}"
                                  if self.latencies else "-"),
                         *[KeyValue(key=k, value=str(v)) for k, v in self.counts.items()]]

@@ -102,6 +102,7 @@ class MHE:
         self.p_hat = np.array(settings.p0, float)
         self.P_hat = np.diag(settings.P0).astype(float)
         self.Q = np.diag(settings.Q).astype(float)  # (9, 9) per tick, eq. 56; the wrapper may change it (air_data.py)
+        self.w6_measured: float | None = None  # m/s, Settings.w6's measured W6; the wrapper sets it (air_data.py)
         self._prev_w: np.ndarray | None = None  # previous solution
         self._prev_first: tuple | None = None  # (x, p, u_tilde, ...) of the previous window start
         self._last = (self.x_hat.copy(), self.p_hat.copy())  # newest estimate (x, p)
@@ -162,7 +163,7 @@ class MHE:
         aug_cov[9:18, 9:18] = self.Q
         aug_cov[18:20, 18:20] = np.diag(R * self.window[0][5])
         aug_cov[20:24, 20:24] = np.diag(self.window[0][4])
-        w6 = s.w6(p_prev[0:3])
+        w6 = s.w6(p_prev[0:3], self.w6_measured)
 
         def transform(points):  # eq. 35-37 for all sigma points at once
             chi, gam = self._ukf_map(points.T, u_prev, u_now, w6)
@@ -250,7 +251,7 @@ class MHE:
         P_inv = self._lift_weighting(P_inv, c, heading, u_tilde, sample.fz)
         R_inv = (1.0 / R)[:, None] / np.array([item[5] for item in self.window]).T
         Wu_inv = 1.0 / np.array([item[4] for item in self.window]).T
-        par = parameters(U, Z, self.x_hat, self.p_hat, P_inv, R_inv, Wu_inv, c, self.s.w6(self.p_hat[0:3]))
+        par = parameters(U, Z, self.x_hat, self.p_hat, P_inv, R_inv, Wu_inv, c, self.s.w6(self.p_hat[0:3], self.w6_measured))
         w0 = self.nlp.initial_guess(self.x_hat, self.p_hat) if self._prev_w is None else self.nlp.shift(self._prev_w)
         t0 = time.perf_counter()
         w_opt, ok, status, iterations, cost = self.nlp.solve(w0, par)

@@ -60,9 +60,16 @@ class Settings:
     lift_excitation_fz: float = 0.0  # m/s^2
     # W6, the wind speed 6 m above ground that sets the turbulence intensity (eq. 11-12):
     # a number (m/s), or "auto": the horizontal steady-wind speed of the current estimate,
-    # floored at turbulence_w6_min (the paper used the simulator's value, 6 m/s).
+    # floored at turbulence_w6_min (the paper used the simulator's value, 6 m/s), or
+    # "measured": from the estimate's own vertical turbulence (turbulence_meter.MeasuredW6:
+    # eq. 12 inverted, W6 = 10 RMS(w_t) over turbulence_w6_tau s), starting from "auto"'s value
+    # at the first valid estimate, floored at turbulence_w6_min. An option, not in any preset (2026-12-19): on realistic flights in
+    # 10-11 m/s of wind with W6 2-5 the airspeed is 0.12-0.22 m/s RMSE against auto's 0.35-0.61,
+    # but on W6 = 6 flights it is mixed and on the sysid scenario in W6 = 6 it gave false
+    # lift-check faults on 4 of 9 flights in W6 4-6.6 (auto: 1); the notes, "A measured W6".
     turbulence_w6: str = "auto"
     turbulence_w6_min: float = 1.0  # m/s
+    turbulence_w6_tau: float = 60.0  # s
     arrival_mean: str = "predicted"  # "predicted" (eq. 39-40) or "updated" (standard UKF)
     # How the NLP of each tick is solved (mhe.py, SOLVERS): "ipopt" = the paper's
     # formulation (collocation states as variables, exact Hessian) solved by IPOPT to
@@ -334,12 +341,14 @@ class Settings:
             raise SettingsError("'sqp_tol' must be positive")
         if self.window < 1 or self.collocation_degree < 1:
             raise SettingsError("'window' and 'collocation_degree' must be at least 1")
-        if self.turbulence_w6 != "auto":
+        if self.turbulence_w6 not in ("auto", "measured"):
             try:
                 if not float(self.turbulence_w6) >= 0.0:
                     raise ValueError
             except ValueError:
-                raise SettingsError("'turbulence_w6' must be auto or a non-negative number of m/s") from None
+                raise SettingsError("'turbulence_w6' must be auto, measured or a non-negative number of m/s") from None
+        if not self.turbulence_w6_tau > 0.0:
+            raise SettingsError("'turbulence_w6_tau' must be positive")
         if self.solver not in SOLVER_NAMES:
             raise SettingsError(f"'solver' must be one of {', '.join(SOLVER_NAMES)}, not {self.solver!r}")
         if self.arrival_mean not in ("predicted", "updated"):
@@ -363,9 +372,13 @@ class Settings:
         e = min(1.0, max(0.0, excitation))
         return self.arrival_weight ** (1.0 - e) * self.arrival_weight_excited ** e
 
-    def w6(self, steady_wind_ned) -> float:
-        """W6 for the turbulence intensity, m/s (see turbulence_w6)."""
-        if self.turbulence_w6 == "auto":
+    def w6(self, steady_wind_ned, measured: float | None = None) -> float:
+        """W6 for the turbulence intensity, m/s (see turbulence_w6): with "measured", the
+        ``measured`` value (MeasuredW6.value) floored at turbulence_w6_min, "auto"'s value while
+        there is none (None)."""
+        if self.turbulence_w6 == "measured" and measured is not None:
+            return max(self.turbulence_w6_min, float(measured))
+        if self.turbulence_w6 in ("auto", "measured"):
             return max(self.turbulence_w6_min, float((steady_wind_ned[0] ** 2 + steady_wind_ned[1] ** 2) ** 0.5))
         return float(self.turbulence_w6)
 

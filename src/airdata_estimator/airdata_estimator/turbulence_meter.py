@@ -1,0 +1,53 @@
+"""The turbulence intensity measured from the estimate (Settings.turbulence_w6: measured).
+
+The seed's turbulence model takes its intensity from W6, the wind speed 6 m above ground
+(eq. 11-12: sigma_w = 0.1 W6). On a real flight nobody gives it, and the ``auto`` rule (W6 =
+the estimated steady wind at altitude) is the simulator's convention, not the air's: where
+the turbulence is lighter than the wind says, the estimator believed in gusts that were not
+there, and its gamma came out 2-4 % high (airspeed 0.35-0.61 m/s RMSE on four realistic
+flights in 10-11 m/s of wind with W6 2-5, against 0.12-0.21 given the true W6; 2026-12-19).
+
+What the estimate itself says: the vertical turbulence w_t (the f_z row sees it through the
+angle of attack at high bandwidth, eq. 24) has an RMS that follows the true one. On
+realistic flights (after 100 s) it was 0.52-0.68 m/s where the truth was 0.53-0.67 (W6 = 6,
+assumed right), and 0.44 against 0.22 where "auto" assumed W6 = 10.7 for a true 2.2: the
+assumed intensity inflates it only a little (about 0.03 m/s per m/s of W6 assumed too high),
+so W6 = 10 RMS(w_t), fed back, contracts toward the truth. In calm air the RMS is 0.08-0.14
+(noise taken for gusts): W6 about 1, the floor. ``MeasuredW6`` keeps that RMS as a first-order
+mean of w_t^2 over ``turbulence_w6_tau`` seconds of valid estimates, started from the value
+"auto" gives at the first valid estimate. It lives in the wrapper and survives the
+estimator's resets: the air has not changed.
+
+An option (``turbulence_w6: measured``), in no preset: it helps where the wind is strong and
+the turbulence light (those four flights: 0.12-0.19 m/s), but on the sysid scenario in
+W6 4-6.6 the lift check called a healthy pitot faulty on 4 of 9 flights (``auto``: 1), and
+where ``auto`` is right it is no better (docs/realistic-sensors-notes.md, "A measured W6").
+"""
+from __future__ import annotations
+
+import math
+
+from .samples import Estimate
+
+
+class MeasuredW6:
+    """W6 = 10 sqrt(mean of w_t^2), m/s (eq. 12 inverted; module docstring); ``value`` is None
+    until the first valid estimate."""
+
+    def __init__(self, tau: float, dt: float):
+        self.alpha = min(1.0, dt / tau)  # first-order weight per tick
+        self._mean_square: float | None = None  # (m/s)^2
+
+    def update(self, e: Estimate, start_w6: float) -> None:
+        """One tick: ``e``'s vertical turbulence (NED down, m/s) into the mean; ``start_w6``
+        (m/s) sets the mean at the first valid estimate. Invalid estimates are skipped."""
+        if not e.valid:
+            return
+        w_t = float(e.x[2])
+        if self._mean_square is None:
+            self._mean_square = (0.1 * start_w6) ** 2
+        self._mean_square += self.alpha * (w_t * w_t - self._mean_square)
+
+    @property
+    def value(self) -> float | None:
+        return None if self._mean_square is None else 10.0 * math.sqrt(self._mean_square)

@@ -1,0 +1,49 @@
+import math
+
+import numpy as np
+import pytest
+
+from airdata_estimator.samples import Estimate, SolverInfo
+from airdata_estimator.settings import SettingsError, load_settings
+from airdata_estimator.turbulence_meter import MeasuredW6
+
+
+def _estimate(w_t, valid=True):
+    return Estimate(0.0, np.array([0.0, 0.0, w_t]), np.zeros(6), np.eye(9), 18.0, 0.03, 0.03, 0.0, valid,
+                    SolverInfo("mhe", True, "ok", 1, 0.0, 0.0))
+
+
+def test_settings_w6_measured_falls_back_to_auto_and_is_floored():
+    s = load_settings("default", turbulence_w6="measured")
+    wind = (3.0, 4.0, 0.0)
+    assert s.w6(wind) == pytest.approx(5.0)  # no measurement yet: auto's |steady wind|
+    assert s.w6(wind, 2.5) == pytest.approx(2.5)
+    assert s.w6(wind, 0.3) == pytest.approx(s.turbulence_w6_min)
+    assert load_settings("default").w6(wind, 2.5) == pytest.approx(5.0)  # auto ignores it
+    assert load_settings("default", turbulence_w6="7").w6(wind, 2.5) == pytest.approx(7.0)
+    with pytest.raises(SettingsError, match="auto, measured or"):
+        load_settings("default", turbulence_w6="gusty")
+    with pytest.raises(SettingsError, match="turbulence_w6_tau"):
+        load_settings("default", turbulence_w6="measured", turbulence_w6_tau=0.0)
+
+
+def test_measured_w6_is_ten_times_the_vertical_turbulence_rms():
+    """eq. 12 inverted: sigma_w = 0.1 W6. From a start of 10 m/s, 20 min of w_t with an RMS of
+    0.3 m/s (a first-order Gauss-Markov process, 2-s time constant, fixed seed) give W6 = 3
+    to the sampling error of the 60-s mean; invalid estimates do not count."""
+    meter = MeasuredW6(tau=60.0, dt=0.1)
+    meter.update(_estimate(5.0, valid=False), start_w6=10.0)
+    assert meter.value is None
+    rng = np.random.default_rng(7)
+    a = math.exp(-0.1 / 2.0)
+    w = 0.0
+    meter.update(_estimate(w), start_w6=10.0)
+    assert meter.value == pytest.approx(10.0, rel=1e-2)  # the start
+    values = []
+    for _ in range(12000):
+        w = a * w + 0.3 * math.sqrt(1.0 - a * a) * rng.normal()
+        meter.update(_estimate(w), start_w6=10.0)
+        meter.update(_estimate(99.0, valid=False), start_w6=10.0)
+        values.append(meter.value)
+    assert np.mean(values[3000:]) == pytest.approx(3.0, rel=0.1)
+    assert values[-1] == pytest.approx(3.0, rel=0.35)
