@@ -116,15 +116,17 @@ G = 9.81  # m/s^2
 CLEAR_FACTOR = 5.0
 
 
-def body_z_acceleration(sample: Sample) -> float:
+def body_z_acceleration(sample: Sample, u_body: float | None = None) -> float:
     """f_z + g cos(theta) cos(phi) + q u^b, m/s^2: the body-z acceleration w-dot - p v (FRD:
     w-dot = f_z + g cos(theta) cos(phi) + q u - p v), i.e. the specific force less what the
     attitude and the pitch rate explain. A steady turn (q u = g sin(phi) tan(phi)) or a pull-up
     leaves it near zero, the air's push (a gust changing alpha and the lift) does not. u^b is
     the GNSS velocity along body x (the ground's, not the air's: the wind changes the small
-    q u term by a third at most here; the pitot, whose health is in question, is not used)."""
+    q u term by a third at most here; the pitot, whose health is in question, is not used);
+    ``u_body`` (m/s), if the caller has it already, else computed from the sample."""
     roll, pitch, yaw = sample.euler
-    u_body = float(rotation_nb(roll, pitch, yaw)[0] @ np.asarray(sample.v_ned, float))
+    if u_body is None:
+        u_body = float(rotation_nb(roll, pitch, yaw)[0] @ np.asarray(sample.v_ned, float))
     return sample.fz + G * math.cos(pitch) * math.cos(roll) + sample.q * u_body
 
 
@@ -163,13 +165,14 @@ class FrozenCheck:
     def add(self, sample: Sample) -> None:
         """One sample (a missing reading, or one without a finite acceleration, is not added:
         the window bridges it)."""
-        accel = body_z_acceleration(sample)
+        x_body = rotation_nb(*sample.euler)[0]  # body x in NED
+        u_body = float(x_body @ np.asarray(sample.v_ned, float))  # GNSS velocity along it, m/s
+        accel = body_z_acceleration(sample, u_body)
         if not (math.isfinite(sample.pitot) and math.isfinite(accel)):
             return
         self._pitot.append(sample.pitot)
         self._accel.append(accel)
-        x_body = rotation_nb(*sample.euler)[0]  # body x in NED
-        self._axis.append((float(x_body @ np.asarray(sample.v_ned, float)), x_body[0], x_body[1]))
+        self._axis.append((u_body, x_body[0], x_body[1]))
         self._since += 1
         if len(self._pitot) == self._pitot.maxlen and self._since >= self.n_mean:
             self._since = 0

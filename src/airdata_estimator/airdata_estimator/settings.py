@@ -63,10 +63,11 @@ class Settings:
     # floored at turbulence_w6_min (the paper used the simulator's value, 6 m/s), or
     # "measured": from the estimate's own vertical turbulence (turbulence_meter.MeasuredW6:
     # eq. 12 inverted, W6 = 10 RMS(w_t) over turbulence_w6_tau s), starting from "auto"'s value
-    # at the first valid estimate, floored at turbulence_w6_min. An option, not in any preset (2026-12-19): on realistic flights in
-    # 10-11 m/s of wind with W6 2-5 the airspeed is 0.12-0.22 m/s RMSE against auto's 0.35-0.61,
-    # but on W6 = 6 flights it is mixed and on the sysid scenario in W6 = 6 it gave false
-    # lift-check faults on 4 of 9 flights in W6 4-6.6 (auto: 1); the notes, "A measured W6".
+    # at the first valid estimate, floored at turbulence_w6_min. An option, in no preset
+    # (2026-12-19): on realistic flights in 10-11 m/s of wind with W6 2-5 the airspeed is
+    # 0.12-0.19 m/s RMSE against auto's 0.35-0.61, on W6 = 6 flights it is no better, and on the
+    # sysid scenario in W6 4-6.6 it gave false lift-check faults on 4 of 9 flights (auto: 1);
+    # the notes, "A measured W6".
     turbulence_w6: str = "auto"
     turbulence_w6_min: float = 1.0  # m/s
     turbulence_w6_tau: float = 60.0  # s

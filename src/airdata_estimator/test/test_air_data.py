@@ -222,7 +222,7 @@ def test_a_held_airspeed_through_pull_ups_is_not_called_frozen(monkeypatch):
     m = PitotMonitor(load_settings("default"))
     assert not fly(m).any() and not m._frozen_check.moving
     monkeypatch.setattr(pitot_monitor, "body_z_acceleration",  # the turn's load factor only
-                        lambda s: s.fz + 9.81 * math.cos(s.euler[1]) / math.cos(s.euler[0]))
+                        lambda s, u_body=None: s.fz + 9.81 * math.cos(s.euler[1]) / math.cos(s.euler[0]))
     # (without the kinematic condition, which would also pass it: the reading explains the GNSS)
     assert fly(PitotMonitor(load_settings("default", pitot_frozen_min_misfit=0.0))).any()
 
