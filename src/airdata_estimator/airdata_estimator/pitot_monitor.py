@@ -34,6 +34,30 @@ runs: the smoothing does not restart from one raw reading (before 2026-12-13 it 
 single reading 30 % off right after an unchecked sample was declared a fault: seen in 10 m/s
 wind). A missing reading (NaN) is a fault at once ("no data").
 
+Slower than usual, the check is noisier: the estimator lifts with V_a-bar (eq. 22 and 24, the
+steady wind only), so its alpha and lift line fit f_z with the gust-free airspeed, Va_lift is
+about V_a-bar, and in a gust e is about the gust along body x over the airspeed (the statistic
+and the estimate's (Va - V_a-bar) / V_a-bar, smoothed alike, correlate 0.79-0.93 on the
+paper-scenario training flights): the same gust is a larger e at a lower airspeed. On 49
+realistic flights (sysid, paper and straight, W6 up to 8; 2026-12-20) the statistic's RMS in
+healthy flight was 0.044 below 14 m/s (mean 12.9), 0.033 at 17-20 m/s (18.1) and 0.033 above
+23 m/s (23.9). So the statistic is multiplied by
+min(1, V_a-bar / the flight's usual V_a-bar) ** ``pitot_fault_airspeed_power``, the usual
+V_a-bar being the mean over the healthy checked samples so far. V_a-bar is the GNSS velocity
+less the steady wind: not the pitot, which a drift takes down with it, and not Va_lift, which
+the estimate's alpha moves as the drifting pitot pulls it (with Va_lift and the power 1,
+paper-scenario drifts were found up to 5.9 s later). Never more than 1: faster flight is no
+quieter. The power is 0.5, not the 0.84 the two RMS give: with 1, drifts in slow flight were
+found up to 25 s later (seed 242: 11.9 -> 37.4 s). Until 2026-12-20 the statistic was not
+scaled, and a healthy pitot was declared faulty in the sysid scenario's 12 m/s phase (seed
+232: +0.185 against 0.164 at 337 s, 26 s) and on a straight flight into 8 m/s of wind (seed
+301: from 218 s, 28 s; there the steady wind, not observable on one course, is 3-4 m/s off,
+and V_a-bar with it): both are gone, and 0 false ticks on the other 71 flights tried (the 49,
+24 with random winds, seeds 400-423). Cost: drifts in the sysid scenario's 12-13 m/s phases
+are found 0-3.9 s later (10 flights, mean 1.7 s: 10.7-26.9 s after the start, now
+13.0-28.7 s), on the paper scenario -0.2..+0.3 s (seeds 20-29); blocked pitots (20 flights)
+are found at the same ticks.
+
 The threshold is set by what e does in healthy flight: an alpha error of 0.5 deg moves
 K C_L by about 15 % at cruise and Va_lift by 8 %; on realistic-sensor flights (seeds 1-4)
 the statistic stayed within 0.12 of zero, hence 0.15.
@@ -198,6 +222,8 @@ class PitotMonitor:
         self._smooth = math.nan  # smoothed e
         self._mean = 0.0  # its long-term mean (0 until a healthy sample is checked)
         self._n_mean = 0  # healthy checked samples in it
+        self._va_bar = math.nan  # m/s, V_a-bar (eq. 22) of the newest checked sample
+        self._va_usual = 0.0  # m/s, the mean V_a-bar of the healthy checked samples
         self._fz: collections.deque = collections.deque(maxlen=max(1, int(round(settings.rate))))
         self._over = 0.0  # s with |e| above the threshold
         self._under = 0.0  # s with |e| below half of it
@@ -253,7 +279,17 @@ class PitotMonitor:
             return math.nan
         va_pitot = gamma * sample.pitot / max(math.cos(last.alpha_wind) * math.cos(last.beta), 0.5)
         va_lift = math.sqrt(-fz / cl)
+        # eq. 22's V_a-bar: GNSS less the steady wind, the airspeed without the gust or the pitot
+        self._va_bar = float(np.linalg.norm(np.asarray(sample.v_ned, float) - np.asarray(last.p[0:3], float)))
         return va_pitot / va_lift - 1.0
+
+    def _slow_flight_scale(self) -> float:
+        """min(1, V_a-bar / the flight's usual V_a-bar) ** pitot_fault_airspeed_power: what the
+        statistic is multiplied by (module docstring, "Slower than usual"); 1 before the first
+        healthy check."""
+        if not self._va_usual > 0.0:
+            return 1.0
+        return min(1.0, self._va_bar / self._va_usual) ** self.s.pitot_fault_airspeed_power
 
     def _update_frozen(self, sample: Sample) -> None:
         """FrozenCheck's decision, with its hold times (module docstring)."""
@@ -308,7 +344,9 @@ class PitotMonitor:
             self._mean += (e - self._mean) * max(1.0 / self._n_mean, dt / max(s.pitot_bias_tau, dt))
             if self._n_mean * dt < s.pitot_bias_tau:  # still the running mean: held within the threshold
                 self._mean = float(np.clip(self._mean, -s.pitot_fault_threshold, s.pitot_fault_threshold))
-        self.statistic = self._smooth - self._mean
+        if not self.fault:  # the flight's usual airspeed: the mean V_a-bar of the healthy checks
+            self._va_usual += (self._va_bar - self._va_usual) / self._n_mean
+        self.statistic = (self._smooth - self._mean) * self._slow_flight_scale()
         level = abs(self.statistic)
         threshold = self.threshold
         if not self.fault and level < threshold:  # its own spread in healthy flight

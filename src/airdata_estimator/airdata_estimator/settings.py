@@ -66,7 +66,8 @@ class Settings:
     # at the first valid estimate, floored at turbulence_w6_min. An option, in no preset
     # (2026-12-19): on realistic flights in 10-11 m/s of wind with W6 2-5 the airspeed is
     # 0.12-0.19 m/s RMSE against auto's 0.35-0.61, on W6 = 6 flights it is no better, and on the
-    # sysid scenario in W6 4-6.6 it gave false lift-check faults on 4 of 9 flights (auto: 1);
+    # sysid scenario in W6 4-6.6 it gave false lift-check faults on 4 of 9 flights (auto: 1; 1 of 18
+    # against 0 since the slow-flight scaling, pitot_fault_airspeed_power);
     # the notes, "A measured W6".
     turbulence_w6: str = "auto"
     turbulence_w6_min: float = 1.0  # m/s
@@ -204,6 +205,15 @@ class Settings:
     # so that where the lift check is noisier than on the flights that set 0.15 (10-12 m/s
     # wind: RMS 0.053-0.058 against 0.026-0.036) it is not a false alarm. 0: a fixed threshold.
     pitot_fault_sigmas: float = 4.0
+    # Slower than usual (pitot_monitor.py): the statistic times min(1, V_a-bar / the mean V_a-bar
+    # of the flight's healthy checks so far) to this power (0: off). In a gust the statistic is
+    # about the gust along body x over the airspeed (eq. 24 lifts with V_a-bar), so it is
+    # noisier in slow flight: RMS 0.044 at 12.9 m/s against 0.033 at 18.1 and 23.9 m/s on 49
+    # realistic flights (a power of 0.84 between the first two). 0.5 (2026-12-20): the two known
+    # false lift faults (sysid seed 232 at 337 s, straight seed 301 at 218 s) gone; drifts found
+    # 0-3.9 s later in slow flight (10 sysid flights; the power 1: up to 25 s), -0.2..+0.3 s on
+    # the paper scenario (seeds 20-29).
+    pitot_fault_airspeed_power: float = 0.5
     pitot_clear_time: float = 10.0
     # Frozen reading (pitot_monitor.FrozenCheck: a blocked pitot passes the lift check): over the
     # last pitot_frozen_window s, the reading's slow standard deviation (1-s means, its white noise
@@ -329,8 +339,10 @@ class Settings:
             raise SettingsError("'imu_pitch_offset' must be within +-0.35 rad (20 deg)")
         if not 0.0 <= self.gnss_velocity_latency <= 1.0:
             raise SettingsError("'gnss_velocity_latency' must be in [0, 1] s")
-        if not (self.pitot_fault_time >= 0.0 and self.pitot_monitor_start >= 0.0 and self.pitot_fault_sigmas >= 0.0):
-            raise SettingsError("'pitot_fault_time', 'pitot_monitor_start' and 'pitot_fault_sigmas' must be non-negative")
+        if not (self.pitot_fault_time >= 0.0 and self.pitot_monitor_start >= 0.0 and self.pitot_fault_sigmas >= 0.0
+                and self.pitot_fault_airspeed_power >= 0.0):
+            raise SettingsError("'pitot_fault_time', 'pitot_monitor_start', 'pitot_fault_sigmas' and "
+                                "'pitot_fault_airspeed_power' must be non-negative")
         if not (self.pitot_frozen_ratio >= 0.0 and self.pitot_frozen_time >= 0.0 and self.pitot_frozen_min_misfit >= 0.0):
             raise SettingsError("'pitot_frozen_ratio' (0: off), 'pitot_frozen_time' and 'pitot_frozen_min_misfit' (0: off) "
                                 "must be non-negative")

@@ -20,7 +20,8 @@ estimator's resets: the air has not changed.
 
 An option (``turbulence_w6: measured``), in no preset: it helps where the wind is strong and
 the turbulence light (those four flights: 0.12-0.19 m/s), but on the sysid scenario in
-W6 4-6.6 the lift check called a healthy pitot faulty on 4 of 9 flights (``auto``: 1), and
+W6 4-6.6 the lift check called a healthy pitot faulty on 4 of 9 flights (``auto``: 1; since the
+slow-flight scaling of 2026-12-20, 1 of 18 against 0), and
 where ``auto`` is right it is no better (docs/realistic-sensors-notes.md, "A measured W6").
 """
 from __future__ import annotations
@@ -29,6 +30,13 @@ import math
 
 from .samples import Estimate
 
+# Each tick's w_t^2 counts up to CLIP^2 times the mean square so far: Gaussian gusts beyond 3
+# sigma lower the mean square by 0.5 %, and a diverging solve raises it by 1.3 % a tick at most
+# (W6 0.7 %). (Until 2026-12-20 unclipped: on a realistic sysid flight, seed 416, one solve's
+# vertical turbulence of hundreds of m/s, 5 s before the divergence check reset the estimator,
+# took W6 from 6.2 to 397 m/s at 267 s; kept across resets, it let the estimator believe in
+# 40-m/s gusts and it never recovered: three more resets, airspeeds of 2-3400 m/s to the end.)
+CLIP = 3.0
 
 class MeasuredW6:
     """W6 = 10 sqrt(mean of w_t^2), m/s (eq. 12 inverted; module docstring); ``value`` is None
@@ -46,7 +54,8 @@ class MeasuredW6:
         w_t = float(e.x[2])
         if self._mean_square is None:
             self._mean_square = (0.1 * start_w6) ** 2
-        self._mean_square += self.alpha * (w_t * w_t - self._mean_square)
+        w_t2 = min(w_t * w_t, CLIP ** 2 * self._mean_square)  # a diverging solve's w_t: at most CLIP sigma
+        self._mean_square += self.alpha * (w_t2 - self._mean_square)
 
     @property
     def value(self) -> float | None:

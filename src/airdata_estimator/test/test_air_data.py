@@ -140,6 +140,35 @@ def test_the_threshold_follows_the_statistics_own_spread_in_healthy_flight():
     assert found[0] == found[1]
 
 
+def test_slower_than_usual_the_statistic_is_scaled_down_never_up():
+    """pitot_fault_airspeed_power (default 0.5): 120 s at 24 m/s, then at 12 m/s a pitot 20 %
+    low. Before any fault the statistic is the unscaled one times sqrt(12 / the mean V_a-bar of
+    the healthy checks so far), exactly; with the default the 20 % is no fault at half the usual
+    airspeed (0.2 sqrt(0.5) = 0.14 < 0.15), with the power 0 (off) it is one; a 45 % drop is one
+    either way. Faster than usual (30 m/s) the statistic is not scaled."""
+    def fly(power, slow_va, factor, ticks=100):
+        m = PitotMonitor(load_settings("default", pitot_monitor_start=0.0, pitot_bias_tau=1e9,
+                                       pitot_fault_airspeed_power=power))
+        stats, flags = [], []
+        for k in range(1200 + 100 + ticks):  # 1200 at 24 m/s, 100 settling at slow_va, the drop
+            t, va = 0.1 * k, 24.0 if k < 1200 else slow_va
+            f = factor if k >= 1300 else 1.0
+            flags.append(m.update(_sample(t, va=va, pitot_factor=f), _estimate(t, airspeed=va)))
+            stats.append(m.statistic)
+        return np.array(stats), np.array(flags)
+
+    scaled, scaled_flags = fly(0.5, 12.0, 0.8)
+    plain, plain_flags = fly(0.0, 12.0, 0.8)
+    k = 1305  # 6 ticks into the drop: no fault yet in either, the same e, mean and smoothing
+    usual = (1200 * 24.0 + 106 * 12.0) / 1306
+    assert not plain_flags[:k + 1].any()
+    assert scaled[k] == pytest.approx(plain[k] * math.sqrt(12.0 / usual), rel=1e-9) and plain[k] < -0.02
+    assert not scaled_flags.any() and plain_flags[-1]
+    assert fly(0.5, 12.0, 0.55)[1][-1]
+    fast, _ = fly(0.5, 30.0, 0.8)
+    assert fast[k] == pytest.approx(fly(0.0, 30.0, 0.8)[0][k], rel=1e-12) and fast[k] < -0.02
+
+
 def test_missing_reading_is_a_fault_at_once_and_the_monitor_waits_to_arm():
     s = load_settings("default")  # arms 120 s after the first valid estimate
     m = PitotMonitor(s)

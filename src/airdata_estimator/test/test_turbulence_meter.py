@@ -47,3 +47,21 @@ def test_measured_w6_is_ten_times_the_vertical_turbulence_rms():
         values.append(meter.value)
     assert np.mean(values[3000:]) == pytest.approx(3.0, rel=0.1)
     assert values[-1] == pytest.approx(3.0, rel=0.35)
+
+
+def test_one_wild_solve_moves_the_measured_w6_by_little():
+    """Each tick's w_t^2 counts up to CLIP^2 (9) times the mean square: 50 ticks (5 s, the
+    divergence check's time) of a diverging solve's w_t = 500 m/s from a W6 of 6 m/s raise it
+    to 6 (1 + 8/600)^25 = 8.4 m/s, not to hundreds (unclipped: 6.2 -> 397 m/s in one
+    realistic flight, seed 416); a steady 1-sigma w_t leaves it where it is."""
+    meter = MeasuredW6(tau=60.0, dt=0.1)
+    meter.update(_estimate(0.6), start_w6=6.0)
+    start = meter.value
+    for _ in range(50):
+        meter.update(_estimate(500.0), start_w6=6.0)
+    assert meter.value == pytest.approx(start * (1.0 + 8.0 / 600.0) ** 25, rel=1e-9)
+    assert 8.0 < meter.value < 8.8
+    steady = MeasuredW6(tau=60.0, dt=0.1)
+    for _ in range(100):
+        steady.update(_estimate(0.6), start_w6=6.0)
+    assert steady.value == pytest.approx(6.0, rel=1e-9)
