@@ -553,7 +553,8 @@ class EstimatorNode(Node):
         s.values = [KeyValue(key="consistency", value=f"{m.statistic:.3f}"),
                     KeyValue(key="threshold", value=f"{m.threshold:.3f}"),  # grows with the check's own spread
                     KeyValue(key="detections", value=str(m.detections)),
-                    KeyValue(key="frozen_ratio", value=f"{m.frozen_ratio:.3f}")]  # pitot_frozen_ratio's
+                    KeyValue(key="frozen_ratio", value=f"{m.frozen_ratio:.3f}"),  # pitot_frozen_ratio's
+                    KeyValue(key="slow_flight_scale", value=f"{m.slow_flight_scale:.2f}")]  # pitot_fault_airspeed_power
         arr.status.append(s)
         widening, message = self.estimator.cross_check_status()
         s = DiagnosticStatus(name="airdata: wind cross-check", hardware_id=self.estimator.name)

@@ -283,6 +283,11 @@ class PitotMonitor:
         self._va_bar = float(np.linalg.norm(np.asarray(sample.v_ned, float) - np.asarray(last.p[0:3], float)))
         return va_pitot / va_lift - 1.0
 
+    @property
+    def slow_flight_scale(self) -> float:
+        """What the statistic is multiplied by at the newest checked sample (0..1)."""
+        return self._slow_flight_scale()
+
     def _slow_flight_scale(self) -> float:
         """min(1, V_a-bar / the flight's usual V_a-bar) ** pitot_fault_airspeed_power: what the
         statistic is multiplied by (module docstring, "Slower than usual"); 1 before the first
