@@ -55,8 +55,11 @@ scaled, and a healthy pitot was declared faulty in the sysid scenario's 12 m/s p
 and V_a-bar with it): both are gone, and 0 false ticks on the other 71 flights tried (the 49,
 24 with random winds, seeds 400-423). Cost: drifts in the sysid scenario's 12-13 m/s phases
 are found 0-3.9 s later (10 flights, mean 1.7 s: 10.7-26.9 s after the start, now
-13.0-28.7 s), on the paper scenario -0.2..+0.3 s (seeds 20-29); blocked pitots (20 flights)
-are found at the same ticks.
+13.0-28.7 s; the airspeed RMSE from the fault's start 1.045 -> 1.129 m/s on average), on the
+paper scenario -0.2..+0.3 s (seeds 20-29); blocked pitots (20 flights) are found at the same
+ticks. On 16 flights never chosen on (seeds 430-445, random winds, 8 with a drift): no false
+lift fault with or without it; two slow-flight drifts found 5.8 and 5.0 s later (seeds 439,
+445: airspeed 1.23 -> 1.56 and 1.54 -> 1.88 m/s RMSE during the fault), the other six 0-0.2 s.
 
 The threshold is set by what e does in healthy flight: an alpha error of 0.5 deg moves
 K C_L by about 15 % at cruise and Va_lift by 8 %; on realistic-sensor flights (seeds 1-4)

@@ -211,7 +211,8 @@ class Settings:
     # noisier in slow flight: RMS 0.044 at 12.9 m/s against 0.033 at 18.1 and 23.9 m/s on 49
     # realistic flights (a power of 0.84 between the first two). 0.5 (2026-12-20): the two known
     # false lift faults (sysid seed 232 at 337 s, straight seed 301 at 218 s) gone; drifts found
-    # 0-3.9 s later in slow flight (10 sysid flights; the power 1: up to 25 s), -0.2..+0.3 s on
+    # 0-3.9 s later in slow flight (10 sysid flights; 5.0 and 5.8 s on two never chosen on; the
+    # power 1: up to 25 s), -0.2..+0.3 s on
     # the paper scenario (seeds 20-29).
     pitot_fault_airspeed_power: float = 0.5
     pitot_clear_time: float = 10.0
