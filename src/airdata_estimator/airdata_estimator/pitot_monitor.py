@@ -52,8 +52,9 @@ found up to 25 s later (seed 242: 11.9 -> 37.4 s). Until 2026-12-20 the statisti
 scaled, and a healthy pitot was declared faulty in the sysid scenario's 12 m/s phase (seed
 232: +0.185 against 0.164 at 337 s, 26 s) and on a straight flight into 8 m/s of wind (seed
 301: from 218 s, 28 s; there the steady wind, not observable on one course, is 3-4 m/s off,
-and V_a-bar with it): both are gone, and 0 false ticks on the other 71 flights tried (the 49,
-24 with random winds, seeds 400-423). Cost: drifts in the sysid scenario's 12-13 m/s phases
+and V_a-bar with it) and in 10 m/s from 45 deg in W6 10 (seed 50: from 154 s, 57 s): all three
+are gone, and 0 false ticks on the other 71 flights tried (the rest of the 49, 24 with random
+winds, seeds 400-423). Cost: drifts in the sysid scenario's 12-13 m/s phases
 are found 0-3.9 s later (10 flights, mean 1.7 s: 10.7-26.9 s after the start, now
 13.0-28.7 s; the airspeed RMSE from the fault's start 1.045 -> 1.129 m/s on average), on the
 paper scenario -0.2..+0.3 s (seeds 20-29); blocked pitots (20 flights) are found at the same

@@ -209,11 +209,11 @@ class Settings:
     # of the flight's healthy checks so far) to this power (0: off). In a gust the statistic is
     # about the gust along body x over the airspeed (eq. 24 lifts with V_a-bar), so it is
     # noisier in slow flight: RMS 0.044 at 12.9 m/s against 0.033 at 18.1 and 23.9 m/s on 49
-    # realistic flights (a power of 0.84 between the first two). 0.5 (2026-12-20): the two known
-    # false lift faults (sysid seed 232 at 337 s, straight seed 301 at 218 s) gone; drifts found
-    # 0-3.9 s later in slow flight (10 sysid flights; 5.0 and 5.8 s on two never chosen on; the
-    # power 1: up to 25 s), -0.2..+0.3 s on
-    # the paper scenario (seeds 20-29).
+    # realistic flights (a power of 0.84 between the first two). 0.5 (2026-12-20): the three known
+    # false lift faults on healthy flights (sysid seed 232 at 337 s, straight seed 301 at 218 s,
+    # 10 m/s seed 50 at 154 s) gone; drifts found 0-3.9 s later in slow flight (10 sysid flights;
+    # 5.0 and 5.8 s on two never chosen on; the power 1: up to 25 s; 0.35: seed 301's fault back),
+    # -0.2..+0.3 s on the paper scenario (seeds 20-29).
     pitot_fault_airspeed_power: float = 0.5
     pitot_clear_time: float = 10.0
     # Frozen reading (pitot_monitor.FrozenCheck: a blocked pitot passes the lift check): over the
