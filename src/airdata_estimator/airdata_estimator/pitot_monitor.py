@@ -289,13 +289,9 @@ class PitotMonitor:
 
     @property
     def slow_flight_scale(self) -> float:
-        """What the statistic is multiplied by at the newest checked sample (0..1)."""
-        return self._slow_flight_scale()
-
-    def _slow_flight_scale(self) -> float:
-        """min(1, V_a-bar / the flight's usual V_a-bar) ** pitot_fault_airspeed_power: what the
-        statistic is multiplied by (module docstring, "Slower than usual"); 1 before the first
-        healthy check."""
+        """min(1, V_a-bar / the flight's usual V_a-bar) ** pitot_fault_airspeed_power at the newest
+        checked sample: what the statistic is multiplied by (module docstring, "Slower than
+        usual"); 1 before the first healthy check."""
         if not self._va_usual > 0.0:
             return 1.0
         return min(1.0, self._va_bar / self._va_usual) ** self.s.pitot_fault_airspeed_power
@@ -353,9 +349,8 @@ class PitotMonitor:
             self._mean += (e - self._mean) * max(1.0 / self._n_mean, dt / max(s.pitot_bias_tau, dt))
             if self._n_mean * dt < s.pitot_bias_tau:  # still the running mean: held within the threshold
                 self._mean = float(np.clip(self._mean, -s.pitot_fault_threshold, s.pitot_fault_threshold))
-        if not self.fault:  # the flight's usual airspeed: the mean V_a-bar of the healthy checks
-            self._va_usual += (self._va_bar - self._va_usual) / self._n_mean
-        self.statistic = (self._smooth - self._mean) * self._slow_flight_scale()
+            self._va_usual += (self._va_bar - self._va_usual) / self._n_mean  # the mean V_a-bar of the same
+        self.statistic = (self._smooth - self._mean) * self.slow_flight_scale
         level = abs(self.statistic)
         threshold = self.threshold
         if not self.fault and level < threshold:  # its own spread in healthy flight

@@ -38,6 +38,7 @@ from .samples import Estimate
 # 40-m/s gusts and it never recovered: three more resets, airspeeds of 2-3400 m/s to the end.)
 CLIP = 3.0
 
+
 class MeasuredW6:
     """W6 = 10 sqrt(mean of w_t^2), m/s (eq. 12 inverted; module docstring); ``value`` is None
     until the first valid estimate."""
