@@ -109,6 +109,7 @@ def test_estimator_node_on_the_simulator(launch, ros):
     pitot = {kv.key: kv.value for s in diag[-1].status if s.name == "airdata: pitot" for kv in s.values}
     assert {"consistency", "threshold", "detections", "frozen_ratio"} <= set(pitot)
     assert 0.0 < float(pitot["slow_flight_scale"]) <= 1.0, pitot
+    assert 0.0 <= float(pitot["innovation_ratio"]) < 7.0, pitot  # armed by then, healthy
     lasting = [s for s in diag[-1].status if s.name == "airdata: lasting gust"]
     assert lasting[0].message == "off" and lasting[0].level == DiagnosticStatus.OK  # default: gust_mean_tau 0
     cross = [s for s in diag[-1].status if s.name == "airdata: wind cross-check"]

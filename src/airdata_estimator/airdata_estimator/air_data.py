@@ -332,6 +332,13 @@ class AirDataEstimator:
         sigma = np.maximum(evaluate("sigma", sample.h, self.s.w6(e.p[0:3], self.w6_measured)), 0.05)
         return max(float(terms.mean() if pitot_ok else terms[0]), float(np.max((e.x / sigma) ** 2)))
 
+    def _sigma_u(self, sample: Sample) -> float:
+        """The Dryden sigma_u (m/s) the previous tick's estimate was made with, at this sample's
+        altitude, for the pitot monitor's innovation check; NaN before the first estimate."""
+        if self.last is None:
+            return math.nan
+        return float(evaluate("sigma", sample.h, self.s.w6(self.last.p[0:3], self.w6_measured))[0])
+
     def _reset(self, why: str) -> None:
         self.core = make_estimator(self._name, self.s)
         self.last = None
@@ -439,7 +446,7 @@ class AirDataEstimator:
 
     def step(self, sample: Sample) -> AirData:
         s = self.s
-        fault = self.monitor.update(sample, self.last)
+        fault = self.monitor.update(sample, self.last, self._sigma_u(sample))
         if self.s.lift_drifts:  # from the lasting gust as of the last tick
             self.core.Q = np.diag(lift_line_q(np.asarray(s.Q), s.lift_drift_Q, self.lasting[1], s.lift_drift_alpha))
         core_sample = dataclasses.replace(sample, pitot=math.nan) if fault else sample

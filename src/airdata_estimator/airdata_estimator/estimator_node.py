@@ -554,7 +554,8 @@ class EstimatorNode(Node):
                     KeyValue(key="threshold", value=f"{m.threshold:.3f}"),  # grows with the check's own spread
                     KeyValue(key="detections", value=str(m.detections)),
                     KeyValue(key="frozen_ratio", value=f"{m.frozen_ratio:.3f}"),  # pitot_frozen_ratio's
-                    KeyValue(key="slow_flight_scale", value=f"{m.slow_flight_scale:.2f}")]  # pitot_fault_airspeed_power
+                    KeyValue(key="slow_flight_scale", value=f"{m.slow_flight_scale:.2f}"),  # pitot_fault_airspeed_power
+                    KeyValue(key="innovation_ratio", value=f"{m.innovation_ratio:.2f}")]  # pitot_innovation_sigmas
         arr.status.append(s)
         widening, message = self.estimator.cross_check_status()
         s = DiagnosticStatus(name="airdata: wind cross-check", hardware_id=self.estimator.name)

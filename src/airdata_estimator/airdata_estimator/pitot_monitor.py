@@ -123,6 +123,29 @@ CLEAR_FACTOR (5) times ``pitot_frozen_ratio`` while the air moves, for ``pitot_c
 seconds, the pitot is healthy again. In calm air nothing moves the aircraft and the check keeps
 its last decision: a frozen reading cannot be told from a steady airspeed there. It uses no
 estimate, so it runs from the first full window on.
+
+Inconsistent with the ground velocity (:class:`InnovationCheck`, ``pitot_innovation_sigmas``;
+2026-12-20): the lift check needs a learnt lift line, and on a straight flight in calm air
+there is none: nothing moves alpha, K C_Lalpha stays near its prior (0) and the check never
+arms. A reading that drifts there is taken up by the estimator as turbulence along body x (in
+the pitot row of eq. 24 a falling reading with an unchanged ground velocity is a gust), many
+times the turbulence the Dryden model allows: on seed 463 (straight, 1 m/s of wind, W6 0.5,
+never chosen on) 16 sigma_u within 10 s, until the divergence check reset the estimator, five
+times, and the drift was found 44.9 s after it showed. The check is the test ratio of an
+innovation check (as PX4's airspeed validator does with its EKF's airspeed innovation): the
+previous estimate's turbulence along body x, |x_bx|, over the larger of the Dryden sigma_u
+at the altitude and the RMS of x_bx in healthy flight (as of SPREAD_DELAY s before, like the
+lift check's spread; learnt from the first valid estimate on, a running mean over the first
+``pitot_bias_tau`` s of it and first order after: turbulence stronger than the settings' W6
+says, as on ALFA, where x_bx is 0.83 m/s RMS against a sigma_u of 0.29, is not a fault).
+Above ``pitot_innovation_sigmas`` for ``pitot_fault_time`` s the pitot is declared faulty.
+Withheld, the estimate no longer sees the reading, so the ratio is then taken of the
+reading's own discrepancy, D = gamma u_r^m - (u^b - x_b . v_s) (the turbulence along body x the
+reading implies, with the estimate's gamma and steady wind; smoothed over ``pitot_fault_tau``),
+and below half the threshold for ``pitot_clear_time`` s the pitot is healthy again. It runs
+where the lift check does (armed ``pitot_monitor_start`` s after the first valid estimate,
+while the estimate is valid). In turbulence it is the weaker check (a drift of 2 m/s in W6 = 6
+is 2 sigma_u): it is for calm air, where the lift check may not arm.
 """
 from __future__ import annotations
 
@@ -212,6 +235,61 @@ class FrozenCheck:
             self.explained = self.misfit < self.min_misfit
 
 
+class InnovationCheck:
+    """Does the reading agree with the ground velocity (module docstring, "Inconsistent with
+    the ground velocity")? ``update`` once per tick; ``ratio`` is the newest test ratio (|x_bx|
+    while the estimate used the reading, |D| while it was withheld, over sigma_eff; NaN where
+    not checked), ``fault`` the decision."""
+
+    def __init__(self, settings: Settings):
+        self.s = settings
+        self.fault = False
+        self.ratio = math.nan
+        self._discrepancy = math.nan  # D smoothed over pitot_fault_tau, m/s
+        self._ms = 0.0  # mean square of x_bx in healthy flight (a running mean, then first order), (m/s)^2
+        self._n_ms = 0  # samples in it
+        delay = max(1, int(round(SPREAD_DELAY * settings.rate)))
+        self._ms_past: collections.deque = collections.deque([0.0], maxlen=delay)  # ... SPREAD_DELAY s ago
+        self._over = 0.0  # s above the threshold
+        self._under = 0.0  # s below half of it
+
+    def update(self, sample: Sample, last: Estimate, sigma_u: float, withheld: bool, armed: bool) -> bool:
+        """One tick: ``last`` the previous tick's (valid) estimate, ``sigma_u`` (m/s) the Dryden
+        intensity along body x it was made with, ``withheld`` whether it ran without the
+        reading, ``armed`` whether to decide yet (before, the RMS is learnt and the decision
+        stays). Returns the decision."""
+        s, dt = self.s, self.s.dt
+        x_body = rotation_nb(*sample.euler)[0]
+        x_bx = float(x_body @ np.asarray(last.x, float))  # the estimate's turbulence along body x, m/s
+        u_body = float(x_body @ np.asarray(sample.v_ned, float))
+        d = float(last.p[5]) * sample.pitot - (u_body - float(x_body @ np.asarray(last.p[0:3], float)))
+        a = dt / max(s.pitot_fault_tau, dt)
+        self._discrepancy = d if not math.isfinite(self._discrepancy) else self._discrepancy + a * (d - self._discrepancy)
+        sigma = max(sigma_u, math.sqrt(self._ms_past[0]))
+        threshold = s.pitot_innovation_sigmas
+        value = abs(self._discrepancy if withheld else x_bx)
+        self.ratio = value / sigma if sigma > 0.0 else (math.inf if value > 0.0 else 0.0)
+        if not withheld and (self.ratio < threshold or not armed):  # its own spread in healthy flight
+            self._n_ms += 1
+            self._ms += (x_bx ** 2 - self._ms) * max(1.0 / self._n_ms, dt / max(s.pitot_bias_tau, dt))
+        self._ms_past.append(self._ms)
+        if not armed:
+            self.ratio, self._over, self._under = math.nan, 0.0, 0.0
+            return self.fault
+        self._over = self._over + dt if self.ratio > threshold else 0.0
+        self._under = self._under + dt if self.ratio < 0.5 * threshold else 0.0
+        if not self.fault and self._over >= s.pitot_fault_time - 1e-9:
+            self.fault = True
+        elif self.fault and self._under >= s.pitot_clear_time - 1e-9:
+            self.fault = False
+        return self.fault
+
+    def skip(self) -> None:
+        """A tick that cannot be checked: the decision stays, both runs break."""
+        self.ratio = math.nan
+        self._over = self._under = 0.0
+
+
 class PitotMonitor:
     def __init__(self, settings: Settings):
         self.s = settings
@@ -220,6 +298,7 @@ class PitotMonitor:
         self.frozen = False  # FrozenCheck's decision
         self._frozen_check = FrozenCheck(settings) if settings.pitot_frozen_ratio > 0.0 else None
         self._frozen_time = 0.0  # s frozen-looking (declaring) or moving again (clearing)
+        self._innovation = InnovationCheck(settings) if settings.pitot_innovation_sigmas > 0.0 else None
         self._lift_fault = False  # the lift check's (and no data's) decision
         self._lift_status = "ok"
         self.statistic = math.nan  # smoothed e minus its long-term mean, NaN while not checkable
@@ -269,11 +348,7 @@ class PitotMonitor:
 
     def consistency(self, sample: Sample, last: Estimate | None) -> float:
         """e = Va_pitot / Va_lift - 1 at this sample, or NaN where it cannot be checked."""
-        if last is None or not last.valid or not math.isfinite(sample.pitot):
-            return math.nan
-        if self._t_valid is None:
-            self._t_valid = last.t
-        if last.t < self._t_valid + self.s.pitot_monitor_start - 1e-9:
+        if not (self._armed(last) and math.isfinite(sample.pitot)):
             return math.nan
         k0, ka, gamma = (float(v) for v in last.p[3:6])
         ka_std = float(last.p_std[4])
@@ -286,6 +361,19 @@ class PitotMonitor:
         # eq. 22's V_a-bar: GNSS less the steady wind, the airspeed without the gust or the pitot
         self._va_bar = float(np.linalg.norm(np.asarray(sample.v_ned, float) - np.asarray(last.p[0:3], float)))
         return va_pitot / va_lift - 1.0
+
+    def _armed(self, last: Estimate | None) -> bool:
+        """The estimate is valid, and it has been for pitot_monitor_start s since the first valid one."""
+        if last is None or not last.valid:
+            return False
+        if self._t_valid is None:
+            self._t_valid = last.t
+        return last.t >= self._t_valid + self.s.pitot_monitor_start - 1e-9
+
+    @property
+    def innovation_ratio(self) -> float:
+        """InnovationCheck's test ratio at the newest tick; NaN while off or not checked."""
+        return math.nan if self._innovation is None else self._innovation.ratio
 
     @property
     def slow_flight_scale(self) -> float:
@@ -313,19 +401,36 @@ class PitotMonitor:
         if self._frozen_time >= hold - 1e-9:
             self.frozen, self._frozen_time = not self.frozen, 0.0
 
-    def update(self, sample: Sample, last: Estimate | None) -> bool:
-        """True if the pitot reading of ``sample`` must not be used."""
+    def update(self, sample: Sample, last: Estimate | None, sigma_u: float = math.nan) -> bool:
+        """True if the pitot reading of ``sample`` must not be used. ``sigma_u`` (m/s): the
+        Dryden intensity along body x ``last`` was made with (model.turbulence_intensity with
+        the settings' W6), for the innovation check (NaN: not checked)."""
         was = self.fault
         self._relax_suspect_factor()
         self._update_frozen(sample)
         self._lift_fault = self._update_lift(sample, last)
-        self.fault = self._lift_fault or self.frozen
-        if self.frozen and not self._lift_fault:
+        innovation = self._update_innovation(sample, last, sigma_u, withheld=was)
+        self.fault = self._lift_fault or self.frozen or innovation
+        if self._lift_fault:
+            self.status = self._lift_status
+        elif self.frozen:
             self.status = f"frozen (no response to the air: {self.frozen_ratio:.3f} m/s per m/s^2)"
+        elif innovation:
+            self.status = f"inconsistent with the ground velocity ({self.innovation_ratio:.1f} sigma)"
         else:
             self.status = self._lift_status
         self.detections += self.fault and not was
         return self.fault
+
+    def _update_innovation(self, sample: Sample, last: Estimate | None, sigma_u: float, withheld: bool) -> bool:
+        """InnovationCheck's decision; False while off (module docstring)."""
+        check = self._innovation
+        if check is None:
+            return False
+        if not (last is not None and last.valid and math.isfinite(sample.pitot) and math.isfinite(sigma_u)):
+            check.skip()
+            return check.fault
+        return check.update(sample, last, sigma_u, withheld, self._armed(last))
 
     def _update_lift(self, sample: Sample, last: Estimate | None) -> bool:
         """The lift check's and no data's decision (module docstring)."""

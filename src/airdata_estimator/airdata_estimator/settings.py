@@ -250,6 +250,21 @@ class Settings:
     # is at most 0.049 m/s (0.097 over all the ticks), a blocked one's in W6 = 6 0.057-0.8
     # (seeds 20-29). 0.07 is between; 0.10 finds seed 21's blocked pitot 9 s later.
     pitot_frozen_min_misfit: float = 0.07
+    # Inconsistent with the ground velocity (pitot_monitor.py, "the innovation check"): the
+    # estimate's turbulence along body x, |x_bx|, over the larger of the Dryden sigma_u at the
+    # altitude (the settings' W6) and the RMS of x_bx in healthy flight (from the first valid
+    # estimate: a running mean, then first order over pitot_bias_tau; taken SPREAD_DELAY s
+    # late), above pitot_innovation_sigmas (0: off) for
+    # pitot_fault_time s is a fault; the reading's own discrepancy (below half of it for
+    # pitot_clear_time s) clears it. Added 2026-12-20 for the flights the lift check cannot see:
+    # on a straight flight in calm air the lift line is not learnt (K*C_Lalpha stays near its
+    # prior, 0, and the lift check never arms) and a drift there was found 42.7 s after it
+    # showed, after 5 resets (seed 463, never chosen on); with this check 3.1 s, no reset.
+    # The healthy maximum of the ratio, held 1 s, over 180 realistic flights (0-12 m/s of wind,
+    # W6 0-12; paper, sysid and straight; ALFA): 4.52, a margin of 1.55. Offline, before it was
+    # built: 6 would find ten faults 0.1-9.9 s sooner still (most by 1-2 s; margin 1.3), 8 seed
+    # 75's 5.5 s later.
+    pitot_innovation_sigmas: float = 7.0
     # IMU-to-airframe pitch offset, rad (samples.with_imu_pitch_offset): how far the IMU's x
     # axis points above the airframe's reference axis (a configured mounting angle; not
     # estimated: in the model it is the same as a constant alpha offset, which K*C_L0 absorbs).
@@ -341,9 +356,9 @@ class Settings:
         if not 0.0 <= self.gnss_velocity_latency <= 1.0:
             raise SettingsError("'gnss_velocity_latency' must be in [0, 1] s")
         if not (self.pitot_fault_time >= 0.0 and self.pitot_monitor_start >= 0.0 and self.pitot_fault_sigmas >= 0.0
-                and self.pitot_fault_airspeed_power >= 0.0):
-            raise SettingsError("'pitot_fault_time', 'pitot_monitor_start', 'pitot_fault_sigmas' and "
-                                "'pitot_fault_airspeed_power' must be non-negative")
+                and self.pitot_fault_airspeed_power >= 0.0 and self.pitot_innovation_sigmas >= 0.0):
+            raise SettingsError("'pitot_fault_time', 'pitot_monitor_start', 'pitot_fault_sigmas', "
+                                "'pitot_fault_airspeed_power' and 'pitot_innovation_sigmas' (0: off) must be non-negative")
         if not (self.pitot_frozen_ratio >= 0.0 and self.pitot_frozen_time >= 0.0 and self.pitot_frozen_min_misfit >= 0.0):
             raise SettingsError("'pitot_frozen_ratio' (0: off), 'pitot_frozen_time' and 'pitot_frozen_min_misfit' (0: off) "
                                 "must be non-negative")

@@ -318,6 +318,54 @@ def test_a_steady_reading_in_calm_air_is_not_called_frozen():
     assert not _gusty(off, 800, frozen_at=100).any()
 
 
+def _innovation_run(m, x_bx, sigma_u=0.14, pitot_factor=1.0, t0=0.0):
+    """Feed 10 Hz samples (level flight north at 18 m/s) with estimates whose turbulence along
+    body x is x_bx[i] (m/s); the fault flag per tick."""
+    flags = []
+    for i, xb in enumerate(x_bx):
+        t = t0 + 0.1 * i
+        e = dataclasses.replace(_estimate(t), x=np.array([xb / math.cos(ALPHA), 0.0, 0.0]))
+        flags.append(m.update(_sample(t, pitot_factor=pitot_factor), e, sigma_u))
+    return np.array(flags)
+
+
+def test_turbulence_beyond_its_sigma_along_body_x_is_a_fault_and_the_reading_clears_it():
+    """A reading drifting in calm air is taken up as turbulence along body x: here 0.3 m/s more
+    each second from t = 10 s. The threshold is 7 sigma_u (0.98 m/s), crossed at 13.3 s; held
+    pitot_fault_time (1 s, the crossing tick counted): found at 14.2 s. Withheld, the reading's
+    own discrepancy decides: consistent with the ground velocity (D = 0), the pitot is healthy
+    again after pitot_clear_time (10 s: at 24.2 s); 10 % low (D = -1.8 m/s, 12.8 sigma_u) it
+    stays faulty."""
+    for factor, clears in ((1.0, True), (0.9, False)):
+        m = PitotMonitor(load_settings("default", pitot_monitor_start=0.0))
+        ramp = [0.0] * 100 + [0.03 * i for i in range(60)]
+        flags = _innovation_run(m, ramp)
+        assert not flags[:142].any() and flags[142:].all(), np.argmax(flags)
+        assert m.status.startswith("inconsistent with the ground velocity")
+        assert m.innovation_ratio == pytest.approx(0.0, abs=1e-6)  # withheld: the reading's D, 0
+        later = _innovation_run(m, [0.0] * 150, pitot_factor=factor, t0=16.0)
+        assert m.innovation_ratio == pytest.approx(0.0 if clears else 0.1 * 18.0 * math.cos(ALPHA) / 0.14, rel=1e-3, abs=1e-6)
+        if clears:  # below half the threshold from the first withheld tick (14.3 s) on, for 10 s
+            assert 16.0 + 0.1 * int(np.argmin(later)) == pytest.approx(24.2, abs=0.05) and not later[-1]
+        else:
+            assert later.all()
+    off = PitotMonitor(load_settings("default", pitot_monitor_start=0.0, pitot_innovation_sigmas=0.0))
+    assert not _innovation_run(off, ramp).any() and math.isnan(off.innovation_ratio)
+    unknown = PitotMonitor(load_settings("default", pitot_monitor_start=0.0))  # no sigma_u: not checked
+    assert not _innovation_run(unknown, ramp, sigma_u=math.nan).any()
+
+
+def test_turbulence_stronger_than_its_sigma_says_is_learnt_not_a_fault():
+    """x_bx swinging by +-1.5 m/s (RMS 1.06) with a sigma_u of 0.29 m/s, as on ALFA: the threshold
+    takes the learnt RMS (7 x 1.06 = 7.4 m/s, from SPREAD_DELAY = 30 s on), and a 3-m/s gust after
+    200 s is no fault; after 200 s of calm air the same gust (10 sigma_u) is one."""
+    gusts = [1.5 * math.sin(2 * math.pi * 0.1 * i / 10.0) for i in range(2000)]
+    m = PitotMonitor(load_settings("default", pitot_monitor_start=0.0))
+    assert not _innovation_run(m, gusts + [3.0] * 30, sigma_u=0.29).any()
+    calm = PitotMonitor(load_settings("default", pitot_monitor_start=0.0))
+    assert _innovation_run(calm, [0.0] * 2000 + [3.0] * 30, sigma_u=0.29)[-1]
+
+
 def test_no_check_without_learnt_lift_or_load():
     m = PitotMonitor(load_settings("default", pitot_monitor_start=0.0))
     cov = np.diag([1e-2] * 7 + [0.2 ** 2, 1e-6])  # K C_Lalpha std 0.2 of 0.549: not learnt
