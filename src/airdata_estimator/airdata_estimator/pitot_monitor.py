@@ -131,7 +131,7 @@ arms. A reading that drifts there is taken up by the estimator as turbulence alo
 the pitot row of eq. 24 a falling reading with an unchanged ground velocity is a gust), many
 times the turbulence the Dryden model allows: on seed 463 (straight, 1 m/s of wind, W6 0.5,
 never chosen on) 16 sigma_u within 10 s, until the divergence check reset the estimator, five
-times, and the drift was found 44.9 s after it showed. The check is the test ratio of an
+times, and the drift was found 42.7 s after it showed. The check is the test ratio of an
 innovation check (as PX4's airspeed validator does with its EKF's airspeed innovation): the
 previous estimate's turbulence along body x, |x_bx|, over the larger of the Dryden sigma_u
 at the altitude and the RMS of x_bx in healthy flight (as of SPREAD_DELAY s before, like the
@@ -274,7 +274,7 @@ class InnovationCheck:
             self._ms += (x_bx ** 2 - self._ms) * max(1.0 / self._n_ms, dt / max(s.pitot_bias_tau, dt))
         self._ms_past.append(self._ms)
         if not armed:
-            self.ratio, self._over, self._under = math.nan, 0.0, 0.0
+            self.skip()
             return self.fault
         self._over = self._over + dt if self.ratio > threshold else 0.0
         self._under = self._under + dt if self.ratio < 0.5 * threshold else 0.0

@@ -254,9 +254,8 @@ class Settings:
     # estimate's turbulence along body x, |x_bx|, over the larger of the Dryden sigma_u at the
     # altitude (the settings' W6) and the RMS of x_bx in healthy flight (from the first valid
     # estimate: a running mean, then first order over pitot_bias_tau; taken SPREAD_DELAY s
-    # late), above pitot_innovation_sigmas (0: off) for
-    # pitot_fault_time s is a fault; the reading's own discrepancy (below half of it for
-    # pitot_clear_time s) clears it. Added 2026-12-20 for the flights the lift check cannot see:
+    # late), above pitot_innovation_sigmas (0: off) for pitot_fault_time s is a fault; the
+    # reading's own discrepancy (below half of it for pitot_clear_time s) clears it. Added 2026-12-20 for the flights the lift check cannot see:
     # on a straight flight in calm air the lift line is not learnt (K*C_Lalpha stays near its
     # prior, 0, and the lift check never arms) and a drift there was found 42.7 s after it
     # showed, after 5 resets (seed 463, never chosen on); with this check 3.1 s, no reset.

@@ -63,7 +63,7 @@ def test_real_preset_and_the_new_settings_are_checked():
     for key, value, message in [("attitude_std", (0.1,), "'attitude_std' must have 2 values"),
                                 ("attitude_std", (-0.1, 0.0), "'attitude_std' must be non-negative"),
                                 ("pitot_fault_threshold", 0.0, "'pitot_fault_threshold' must be positive"),
-                                ("pitot_fault_airspeed_power", -0.5, "'pitot_fault_airspeed_power' and"),
+                                ("pitot_fault_airspeed_power", -0.5, "'pitot_fault_airspeed_power' and 'pitot_innovation_sigmas' \\(0: off\\) must be non-negative"),
                                 ("pitot_innovation_sigmas", -1.0, "'pitot_innovation_sigmas' \\(0: off\\) must be non-negative"),
                                 ("gnss_velocity_latency", 2.0, "'gnss_velocity_latency' must be in"),
                                 ("turbulence_mean_tau", -1.0, "'turbulence_mean_tau' must be non-negative"),
