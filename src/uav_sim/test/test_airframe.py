@@ -1,9 +1,10 @@
+import dataclasses
 import math
 
 import pytest
 import yaml
 
-from uav_sim.airframe import AirframeError, available_airframes, load_airframe, write_airframe
+from uav_sim.airframe import AirframeError, Tuning, available_airframes, load_airframe, write_airframe
 
 
 def test_builtin_airframes_load():
@@ -11,6 +12,16 @@ def test_builtin_airframes_load():
     x8 = load_airframe("x8")
     assert x8.controls.mixing == "elevon" and not x8.controls.has_rudder
     assert load_airframe("aerosonde").controls.has_rudder
+
+
+def test_autopilot_section_overrides_only_what_it_names():
+    """The X8 flies the defaults; the Aerosonde's file sets its slower outer loops (its
+    comment: the book's simulator's bandwidth separations and pitch limit) and nothing else."""
+    default = Tuning()
+    assert load_airframe("x8").autopilot == default
+    aerosonde = load_airframe("aerosonde").autopilot
+    assert (aerosonde.W_chi, aerosonde.W_h, aerosonde.theta_max) == (20.0, 30.0, 0.5236)
+    assert dataclasses.replace(aerosonde, W_chi=default.W_chi, W_h=default.W_h, theta_max=default.theta_max) == default
 
 
 def test_x8_K_and_lift_products_match_the_seed():
@@ -44,6 +55,9 @@ def _delete(data, key):
     (lambda d: _set(d, "mass", "abc"), r"'mass' must be a finite number"),
     (lambda d: _set(d, "mass", math.nan), r"'mass' must be a finite number"),
     (lambda d: _set(d, "mass", True), r"'mass' must be a finite number"),
+    (lambda d: _set(d, "autopilot", {"W_hh": 30.0}), r"bad.yaml: unknown key 'autopilot.W_hh'"),
+    (lambda d: _set(d, "autopilot", {"W_h": -1.0}), r"bad.yaml: autopilot.W_h must be positive, not -1.0"),
+    (lambda d: _set(d, "drag.delta_e_form", "cubic"), r"bad.yaml: drag.delta_e_form must be"),
 ])
 def test_bad_files_name_the_key(tmp_path, edit, message):
     data = _x8_dict()

@@ -8,7 +8,7 @@ from uav_sim.airframe import load_airframe
 from uav_sim.flightlog import COLUMNS, REQUIRED, write_flight_log
 from uav_sim.rotations import wrap_angle
 from uav_sim.scenarios import get_scenario
-from uav_sim.simulator import SimConfig, Simulator
+from uav_sim.simulator import SimConfig, Simulator, WindConfig
 
 SETTLE = 30.0  # s after a command (or the altitude reference) reached its target
 
@@ -40,7 +40,7 @@ def test_altitude_and_course_hold_in_steady_phases(paper_run):
     h = np.array([-s.position[2] for s in samples])
     h_cmd = np.array([s.command.altitude for s in samples])
     chi_err = np.degrees([wrap_angle(s.course - s.command.course) for s in samples])
-    alt, crs = _steady_masks(sim.scenario, t, sim.config.tuning.climb_rate_max)
+    alt, crs = _steady_masks(sim.scenario, t, sim.af.autopilot.climb_rate_max)
     assert alt.sum() > 3000 and crs.sum() > 4000  # most of the 700 s are checked
     assert np.max(np.abs(h - h_cmd)[alt]) < 5.0
     assert np.max(np.abs(chi_err)[crs]) < 5.0
@@ -76,3 +76,37 @@ def test_written_log_has_all_columns_and_no_nan(paper_run, tmp_path):
     assert tuple(header) == COLUMNS and set(REQUIRED) <= set(header)
     assert data.shape == (7001, len(COLUMNS)) and np.all(np.isfinite(data))
     np.testing.assert_allclose(np.diff(data[:, 0]), 0.1, atol=1e-9)  # 10 Hz
+
+
+def _calm(airframe: str, scenario: str, duration: float):
+    sim = Simulator(load_airframe(airframe), get_scenario(scenario), SimConfig(wind=WindConfig(0.0, 0.0, 0.0), seed=1))
+    samples = sim.run(duration)
+    t = np.array([s.t for s in samples])
+    return sim, samples, t
+
+
+def test_aerosonde_flies_steady_circles():
+    """The paper scenario's 6 deg/s circles in calm air: a steady coordinated turn. With the
+    X8's outer-loop bandwidths the Aerosonde limit-cycled there (roll 5-34 deg, alpha -0.3..6.4
+    deg, period 2.8 s); its file's autopilot section is the book's simulator's."""
+    _, samples, t = _calm("aerosonde", "paper", 200.0)
+    circles = (t > 100.0) & (t < 200.0)
+    roll = np.degrees([s.euler[0] for s in samples])[circles]
+    alpha = np.degrees([s.alpha for s in samples])[circles]
+    h = np.array([-s.position[2] for s in samples])[circles]
+    # coordinated turn at 25 m/s and 2 pi / 60 rad/s: atan(V omega / g) = 15.0 deg
+    assert np.ptp(roll) < 1.0 and abs(np.mean(roll) - 15.0) < 1.0
+    assert np.ptp(alpha) < 0.5 and np.max(np.abs(h - 100.0)) < 1.0
+
+
+def test_sysid_airspeeds_follow_the_airframe_and_slow_flight_holds_its_altitude():
+    """sysid's airspeeds are fractions of the trim airspeed (X8: 12-24 m/s; Aerosonde, trimmed
+    at 25 m/s: 16.7-33.3), and its slowest phase (2/3 of trim, 290-340 s at 120 m) is flown
+    level. Until 2026-12-20 the Aerosonde was commanded the X8's 18 m/s at 20 s and sank into
+    the ground at 124 s."""
+    sim, samples, t = _calm("aerosonde", "sysid", 340.0)
+    assert sim.scenario.command(300.0, 18.0).airspeed == 12.0  # the X8's numbers, exactly
+    slow = (t > 320.0)
+    va = np.array([s.airspeed for s in samples])[slow]
+    h = np.array([-s.position[2] for s in samples])[slow]
+    assert abs(np.mean(va) - 25.0 * 12.0 / 18.0) < 0.2 and np.max(np.abs(h - 120.0)) < 2.0

@@ -191,6 +191,39 @@ class SensorErrors:
 
 
 @dataclasses.dataclass(frozen=True)
+class Tuning:
+    """The autopilot's design choices for this airframe (section ``autopilot``; Beard &
+    McLain's symbols, chapter 6; autopilot.py derives the gains from them and the trim-
+    linearised model). Angles in rad. The defaults are the X8's; an airframe file gives only
+    what differs (the Aerosonde's file, and why)."""
+
+    e_phi_max: float = math.radians(15.0)  # roll error that saturates the aileron
+    delta_a_max: float = math.radians(20.0)  # aileron authority the roll loop may use
+    zeta_phi: float = 0.9
+    ki_phi: float = 0.05
+    W_chi: float = 8.0  # bandwidth separation roll / course
+    zeta_chi: float = 1.0
+    phi_max: float = math.radians(35.0)
+    e_theta_max: float = math.radians(10.0)
+    delta_e_max: float = math.radians(15.0)
+    zeta_theta: float = 0.9
+    W_h: float = 12.0  # bandwidth separation pitch / altitude
+    zeta_h: float = 1.0
+    theta_max: float = math.radians(15.0)  # the altitude loop's pitch command limit
+    omega_V: float = 0.4  # rad/s, airspeed loop bandwidth
+    zeta_V: float = 1.0
+    e_beta_max: float = math.radians(10.0)
+    delta_r_max: float = math.radians(20.0)
+    climb_rate_max: float = 1.5  # m/s, the altitude reference's rate limit
+
+    def __post_init__(self) -> None:
+        for field in dataclasses.fields(self):
+            value = getattr(self, field.name)
+            if not (value >= 0.0 if field.name == "ki_phi" else value > 0.0):
+                raise AirframeError(f"autopilot.{field.name} must be {'non-negative' if field.name == 'ki_phi' else 'positive'}, not {value}")
+
+
+@dataclasses.dataclass(frozen=True)
 class Airframe:
     name: str
     source: str
@@ -210,6 +243,7 @@ class Airframe:
     # The pitot's true scale: the reading is u_r / pitot_scale (the estimator's gamma).
     pitot_scale: float = 1.0
     sensor_errors: SensorErrors = SensorErrors()
+    autopilot: Tuning = Tuning()
 
     @property
     def K(self) -> float:
@@ -250,7 +284,10 @@ def _build(cls, data: typing.Any, where: str, key: str):
         elif hint is str and not isinstance(value, str):
             raise AirframeError(f"{where}: '{key}{name}' must be a string")
         values[name] = value
-    obj = cls(**values)
+    try:
+        obj = cls(**values)
+    except AirframeError as exc:  # a section's own check: say which file
+        raise AirframeError(f"{where}: {exc}") from None
     if cls is Propulsion:
         required = Propulsion._REQUIRED.get(obj.model)
         if required is None:

@@ -12,7 +12,8 @@ climb rate (the reference the loops track), so a step command does not saturate 
 coefficients a_phi1, a_phi2, a_theta1..3, a_V1, a_V2 of the transfer functions are the
 partial derivatives of the full nonlinear model at the trim, by central differences
 (``design_gains``), and the gains follow from the book's formulas for the chosen
-bandwidths and damping (``Tuning``). The autopilot reads the true state (as the seed's
+bandwidths and damping (``Tuning``: the airframe file's ``autopilot`` section, the X8's
+defaults unless it says otherwise). The autopilot reads the true state (as the seed's
 simulated autopilot does); the estimator never sees it.
 """
 from __future__ import annotations
@@ -23,34 +24,10 @@ import math
 import numpy as np
 
 from .aerodynamics import Deflections
-from .airframe import Airframe
+from .airframe import Airframe, Tuning
 from .dynamics import InertiaTerms, airflow_of_state, derivatives
 from .rotations import R_nb, quaternion_to_euler, wrap_angle
 from .trim import Trim, trim_state
-
-
-@dataclasses.dataclass(frozen=True)
-class Tuning:
-    """Design choices of the loop closure (Beard & McLain's symbols)."""
-
-    e_phi_max: float = math.radians(15.0)  # roll error that saturates the aileron
-    delta_a_max: float = math.radians(20.0)  # aileron authority the roll loop may use
-    zeta_phi: float = 0.9
-    ki_phi: float = 0.05
-    W_chi: float = 8.0  # bandwidth separation roll / course
-    zeta_chi: float = 1.0
-    phi_max: float = math.radians(35.0)
-    e_theta_max: float = math.radians(10.0)
-    delta_e_max: float = math.radians(15.0)
-    zeta_theta: float = 0.9
-    W_h: float = 12.0  # bandwidth separation pitch / altitude
-    zeta_h: float = 1.0
-    theta_max: float = math.radians(15.0)
-    omega_V: float = 0.4  # rad/s, airspeed loop bandwidth
-    zeta_V: float = 1.0
-    e_beta_max: float = math.radians(10.0)
-    delta_r_max: float = math.radians(20.0)
-    climb_rate_max: float = 1.5  # m/s, the altitude reference's rate limit
 
 
 @dataclasses.dataclass(frozen=True)
@@ -81,8 +58,9 @@ def _partial(f, x0: float, h: float) -> float:
     return (f(x0 + h) - f(x0 - h)) / (2.0 * h)
 
 
-def design_gains(af: Airframe, trim: Trim, tuning: Tuning = Tuning()) -> Gains:
-    """Gains from the linearised model at ``trim`` (Beard & McLain eq. 6.x, see module doc)."""
+def design_gains(af: Airframe, trim: Trim, tuning: Tuning | None = None) -> Gains:
+    """Gains from the linearised model at ``trim`` (Beard & McLain eq. 6.x, see module doc);
+    ``tuning`` by default the airframe's (its file's ``autopilot`` section)."""
     inertia = InertiaTerms.of(af)
     Va = trim.airspeed
     x0 = trim.state()
@@ -117,7 +95,7 @@ def design_gains(af: Airframe, trim: Trim, tuning: Tuning = Tuning()) -> Gains:
     a_V1 = -_partial(lambda V: V_dot(trim_state(V, trim.alpha, trim.beta, trim.phi, trim.theta), d0), Va, 1e-3)
     a_V2 = _partial(lambda dt: V_dot(x0, dataclasses.replace(d0, throttle=dt)), d0.throttle, 1e-4)
 
-    t = tuning
+    t = af.autopilot if tuning is None else tuning
     kp_phi = t.delta_a_max / t.e_phi_max * math.copysign(1.0, a_phi2)
     wn_phi = math.sqrt(abs(a_phi2) * t.delta_a_max / t.e_phi_max)
     kd_phi = (2.0 * t.zeta_phi * wn_phi - a_phi1) / a_phi2
@@ -171,10 +149,10 @@ class PI:
 class Autopilot:
     """``update(x, wind_ned, command, dt) -> Deflections``, called every integration step."""
 
-    def __init__(self, af: Airframe, trim: Trim, tuning: Tuning = Tuning()):
+    def __init__(self, af: Airframe, trim: Trim, tuning: Tuning | None = None):
         self.af = af
         self.trim = trim
-        self.tuning = tuning
+        self.tuning = tuning = af.autopilot if tuning is None else tuning
         self.gains = design_gains(af, trim, tuning)
         gn = self.gains
         self._course = PI(gn.kp_chi, gn.ki_chi, -tuning.phi_max, tuning.phi_max)

@@ -20,21 +20,24 @@ steady flight, where the estimation problem is poorly observable (seed IV-D).
 ``straight``: level flight at 100 m, course 0, for tests.
 
 ``sysid``: a system-identification flight, as flight testers fly to identify a model
-(best in calm air: ``--w6 0``). Circles for the wind, airspeeds from 12 to 24 m/s (slow
-flight approaches the stall, fast flight separates scale from offset errors), climbs and
-descents, and elevator doublets injected on top of the autopilot's command throughout
-(+-3 deg, 0.5 s each way, every 6 s: they separate the pitch-rate lift from the elevator
-lift and the angle of attack):
+(best in calm air: ``--w6 0``). Circles for the wind, airspeeds from 2/3 to 4/3 of the
+airframe's ``trim_airspeed`` (the X8's 12 to 24 m/s: slow flight approaches the stall, fast
+flight separates scale from offset errors), climbs and descents, and elevator doublets
+injected on top of the autopilot's command throughout (+-3 deg, 0.5 s each way, every 6 s:
+they separate the pitch-rate lift from the elevator lift and the angle of attack):
 
-| from t (s) | altitude (m) | course | airspeed (m/s) |
-|---|---|---|---|
-| 0   | 100 | 0 deg | trim (18) |
-| 20  | 100 | +6 deg/s circles | 18 |
-| 140 | 120 | 90 deg | 24 |
-| 200 | 120 | +6 deg/s circles | 13 |
-| 290 | 120 | 300 deg | 12 |
-| 340 | 90  | 200 deg | 18 |
-| 400 | 140 | -6 deg/s circles | 20 |
+| from t (s) | altitude (m) | course | airspeed (x trim) | X8 (m/s) |
+|---|---|---|---|---|
+| 0   | 100 | 0 deg | 1 | 18 |
+| 20  | 100 | +6 deg/s circles | 1 | 18 |
+| 140 | 120 | 90 deg | 24/18 | 24 |
+| 200 | 120 | +6 deg/s circles | 13/18 | 13 |
+| 290 | 120 | 300 deg | 12/18 | 12 |
+| 340 | 90  | 200 deg | 1 | 18 |
+| 400 | 140 | -6 deg/s circles | 20/18 | 20 |
+
+(Until 2026-12-20 the airspeeds were these X8 m/s whatever the airframe: the Aerosonde,
+trimmed at 25 m/s, was flown at 12-18 m/s and hit the ground in the first circles.)
 
 480 s in all. It starts crabbed into the crosswind (``crab_start``): no start transient.
 ``paper`` and ``straight`` keep their historical start, nose on the course: the published
@@ -59,7 +62,7 @@ class Phase:
     course: float  # rad at the phase start
     course_rate: float = 0.0  # rad/s (circles)
     label: str = ""
-    airspeed: float | None = None  # m/s; None: the airframe's trim airspeed
+    airspeed_factor: float | None = None  # times the airframe's trim airspeed; None: 1
 
 
 @dataclasses.dataclass(frozen=True)
@@ -109,10 +112,11 @@ class Scenario:
         return current
 
     def command(self, t: float, airspeed: float) -> Command:
-        """The autopilot's command at time ``t`` (s); ``airspeed`` (m/s) where the phase gives none."""
+        """The autopilot's command at time ``t`` (s); ``airspeed`` (m/s): the airframe's trim
+        airspeed, which the phase's ``airspeed_factor`` multiplies."""
         ph = self.phase_at(t)
         course = ph.course + ph.course_rate * (t - ph.start)
-        return Command(airspeed=airspeed if ph.airspeed is None else ph.airspeed, altitude=ph.altitude, course=course, course_rate=ph.course_rate)
+        return Command(airspeed=airspeed if ph.airspeed_factor is None else airspeed * ph.airspeed_factor, altitude=ph.altitude, course=course, course_rate=ph.course_rate)
 
 
 SCENARIOS = {
@@ -134,12 +138,12 @@ SCENARIOS = {
         name="sysid", duration=480.0, start_altitude=100.0, start_course=0.0,
         phases=(
             Phase(0.0, 100.0, 0.0, 0.0, "level, trim"),
-            Phase(20.0, 100.0, 0.0, 2.0 * math.pi / 60.0, "circles at 18 m/s", 18.0),
-            Phase(140.0, 120.0, math.radians(90.0), 0.0, "fast, 24 m/s", 24.0),
-            Phase(200.0, 120.0, math.radians(90.0), 2.0 * math.pi / 60.0, "slow circles, 13 m/s", 13.0),
-            Phase(290.0, 120.0, math.radians(300.0), 0.0, "slow, 12 m/s", 12.0),
-            Phase(340.0, 90.0, math.radians(200.0), 0.0, "descent, 18 m/s", 18.0),
-            Phase(400.0, 140.0, math.radians(200.0), -2.0 * math.pi / 60.0, "climbing left circles, 20 m/s", 20.0),
+            Phase(20.0, 100.0, 0.0, 2.0 * math.pi / 60.0, "circles at trim (X8 18 m/s)", 1.0),
+            Phase(140.0, 120.0, math.radians(90.0), 0.0, "fast (X8 24 m/s)", 24.0 / 18.0),
+            Phase(200.0, 120.0, math.radians(90.0), 2.0 * math.pi / 60.0, "slow circles (X8 13 m/s)", 13.0 / 18.0),
+            Phase(290.0, 120.0, math.radians(300.0), 0.0, "slow (X8 12 m/s)", 12.0 / 18.0),
+            Phase(340.0, 90.0, math.radians(200.0), 0.0, "descent at trim (X8 18 m/s)", 1.0),
+            Phase(400.0, 140.0, math.radians(200.0), -2.0 * math.pi / 60.0, "climbing left circles (X8 20 m/s)", 20.0 / 18.0),
         ),
         doublets=Doublets(amplitude=math.radians(3.0), width=0.5, period=6.0, start=20.0),
         crab_start=True,

@@ -17,7 +17,7 @@ import numpy as np
 
 from .aerodynamics import Deflections
 from .airframe import Airframe
-from .autopilot import Autopilot, Command, Tuning, mix_controls, saturate
+from .autopilot import Autopilot, Command, mix_controls, saturate
 from .dynamics import RK4, InertiaTerms, airflow_of_state, derivatives, gravity_direction
 from .rotations import R_nb, quaternion_to_euler
 from .scenarios import Scenario
@@ -44,7 +44,6 @@ class SimConfig:
     seed: int = 0
     dt: float = 0.01  # s, integration step
     rate: float = 10.0  # Hz, sensor sampling
-    tuning: Tuning = Tuning()
     faults: tuple[Fault, ...] = ()  # sensor faults (sensors.py)
 
     def __post_init__(self) -> None:
@@ -81,7 +80,7 @@ class Simulator:
         self._rk4 = RK4(airframe, self.inertia, config.dt)
         self.airspeed_command = airframe.trim_airspeed
         self.trim = compute_trim(airframe, self.airspeed_command, 0.0)
-        self.autopilot = Autopilot(airframe, self.trim, config.tuning)
+        self.autopilot = Autopilot(airframe, self.trim)
         turb_seq, sensor_seq = np.random.SeedSequence(config.seed).spawn(2)
         self.sensor_rng = np.random.default_rng(sensor_seq)
         self.turbulence = DrydenTurbulence(config.wind.w6, np.random.default_rng(turb_seq))

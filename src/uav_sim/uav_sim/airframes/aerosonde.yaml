@@ -33,3 +33,10 @@ propulsion:
 controls: {mixing: conventional, max_elevator: 0.7854, max_aileron: 0.7854, max_rudder: 0.7854}
 trim_airspeed: 25.0
 pitot_scale: 1.0
+# Autopilot: the outer loops of the book's public simulator (mavsim, control_parameters.py:
+# wn_course = wn_roll / 20, wn_altitude = wn_pitch / 30; its altitude loop limits the pitch
+# command to 30 deg). With the X8's 8 and 12 (and 15 deg) this airframe limit-cycled in the
+# scenarios' 6 deg/s circles in calm air (roll 5-34 deg, alpha -0.3..6.4 deg, period 2.8 s)
+# and could not hold its altitude below about 20 m/s (sinking 1 m/s at 18 m/s: the pitch
+# loop's steady error at the cruise trim's elevator left no room under 15 deg).
+autopilot: {W_chi: 20.0, W_h: 30.0, theta_max: 0.5236}
