@@ -255,6 +255,16 @@ class MHE:
         w0 = self.nlp.initial_guess(self.x_hat, self.p_hat) if self._prev_w is None else self.nlp.shift(self._prev_w)
         t0 = time.perf_counter()
         w_opt, ok, status, iterations, cost = self.nlp.solve(w0, par)
+        if ok and self.s.solver == "rti":
+            # a step that more than doubles the cost is a failed one, as in _extra_step: keep the
+            # shifted previous solution. Until 2026-12-20 it was taken: on a straight Aerosonde
+            # flight (seed 507) one tick's two steps went from 33.5 to 3.1e6 and left gamma 1.73
+            # and a 10-m/s headwind (the truth 1.10 and a 4.6-m/s tailwind) for the rest of the
+            # flight, airspeed 14.1 m/s RMSE against the raw pitot's 2.2
+            start_cost = self.nlp.cost(w0, par)
+            if not cost <= 2.0 * start_cost:
+                ok, status = False, f"step rejected (cost {start_cost:.3g} -> {cost:.3g})"
+                w_opt, cost = w0, start_cost
         if ok and self.s.solver == "rti" and self.s.rti_extra_step_sigma > 0.0:
             extra = self._extra_step(w0, w_opt, cost, par)
             if extra is not None:

@@ -378,6 +378,7 @@ class EliminatedNLP(_WindowNLP):
         w = lay.vector()
         jac = _pitot_jacobian(P, PS, s)
         nlp = {"x": w, "p": par, "f": arrival + ca.sum1(wr * r ** 2) + jac, "g": ca.vertcat(*g)}
+        self._objective = BufferedCall(ca.Function("mhe_objective", [w, par], [nlp["f"]]))
         Jr = ca.jacobian(r, w)
         # + the exact Hessian of the arrival term and of the pitot's log-Jacobian (2 kappa / gamma^2
         # per sample: convex)
@@ -406,6 +407,10 @@ class EliminatedNLP(_WindowNLP):
             else:
                 solver, self.compiled = compiled, where
         self.solver = solver
+
+    def cost(self, w: np.ndarray, par: np.ndarray) -> float:
+        """The window's objective at ``w`` (what ``solve`` returns as its cost)."""
+        return float(self._objective(w, par)[0][0, 0])
 
     def _success(self, stats) -> bool:
         if self.method == "rti":  # a fixed number of steps by design: "maximum iterations" is the normal end

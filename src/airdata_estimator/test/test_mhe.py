@@ -120,3 +120,64 @@ def test_holding_the_lift_line_weighs_only_the_direction_that_keeps_the_mean_lif
     np.testing.assert_allclose(held, held.T, rtol=1e-14)
     assert np.all(np.linalg.eigvalsh(held) > 0.0)
     np.testing.assert_array_equal(hold_lift_line(P_inv, 1.0, alpha), P_inv)
+
+
+def _level_samples(n):
+    """Level flight north in still air at 18 m/s and alpha 0.03 rad, 10 Hz (eq. 1 with the
+    X8's K C_L0 0.0118, K C_Lalpha 0.549; the pitot u_r / 1.1)."""
+    from airdata_estimator.samples import Sample
+
+    va, alpha = 18.0, 0.03
+    fz = -va ** 2 * (0.0118 + 0.549 * alpha)
+    return [Sample(0.1 * i, fz, 0.0, (va, 0.0, 0.0), (0.0, alpha, 0.0), va * math.cos(alpha) / 1.1, 100.0)
+            for i in range(n)]
+
+
+def test_the_cost_the_rti_solver_returns_is_the_windows_objective():
+    """mhe_nlp.EliminatedNLP.cost (the guard below compares with it) at the solver's solution."""
+    from airdata_estimator.mhe import MHE
+    from airdata_estimator.settings import load_settings
+
+    mhe = MHE(load_settings("real", codegen=False))
+    seen = []
+    solve = mhe.nlp.solve
+
+    def spy(w0, par):
+        out = solve(w0, par)
+        seen.append((out[0], par, out[4]))
+        return out
+
+    mhe.nlp.solve = spy
+    for sample in _level_samples(mhe.L + 3):
+        mhe.step(sample)
+    assert len(seen) == 3
+    for w, par, cost in seen:
+        assert mhe.nlp.cost(w, par) == pytest.approx(cost, rel=1e-9)
+
+
+def test_an_rti_step_that_more_than_doubles_the_cost_is_rejected():
+    """MHE.step: the tick's SQP steps end at more than twice the cost of the shifted previous
+    solution they started from (seen on a straight Aerosonde flight: 33.5 -> 3.1e6, gamma 1.27
+    -> 1.73 for the rest of the flight): the start is kept, and the tick counts as a failure."""
+    from airdata_estimator.mhe import MHE
+    from airdata_estimator.settings import load_settings
+
+    mhe = MHE(load_settings("real", codegen=False))
+    samples = _level_samples(mhe.L + 3)
+    for sample in samples[:-1]:
+        mhe.step(sample)
+    solve, starts = mhe.nlp.solve, []
+
+    def blown_up(w0, par):  # a step far away, at a huge cost
+        w, ok, status, iterations, _ = solve(w0, par)
+        starts.append(w0.copy())
+        far = w.copy()
+        for sl in mhe.nlp._p_slots():
+            far[sl.start + 5] = 1.7  # gamma
+        return far, ok, status, iterations, 1e3 * mhe.nlp.cost(w0, par)
+
+    mhe.nlp.solve = blown_up
+    e = mhe.step(samples[-1])
+    assert mhe.failures == 1 and not e.solver.success and e.solver.status.startswith("step rejected")
+    np.testing.assert_allclose(e.p, mhe.nlp.last(starts[0])[2])  # the start's newest parameters
+    assert e.p[5] < 1.5  # not the blown-up step's 1.7
