@@ -109,6 +109,7 @@ class MHE:
         self._turb_mean: float | None = None  # mean body-x turbulence (turbulence_mean_tau)
         self._ur_mean = 0.0
         self.failures = 0
+        self._last_cost = 0.0  # the previous tick's window cost (0: none yet)
 
     def shift(self, delta_p: np.ndarray) -> None:
         """Move the parameter estimate by ``delta_p`` (6,) from the next tick on: the previous
@@ -255,12 +256,15 @@ class MHE:
         w0 = self.nlp.initial_guess(self.x_hat, self.p_hat) if self._prev_w is None else self.nlp.shift(self._prev_w)
         t0 = time.perf_counter()
         w_opt, ok, status, iterations, cost = self.nlp.solve(w0, par)
-        if ok and self.s.solver == "rti":
+        if ok and self.s.solver == "rti" and not cost <= 2.0 * self._last_cost:
             # a step that more than doubles the cost is a failed one, as in _extra_step: keep the
             # shifted previous solution. Until 2026-12-20 it was taken: on a straight Aerosonde
             # flight (seed 507) one tick's two steps went from 33.5 to 3.1e6 and left gamma 1.73
-            # and a 10-m/s headwind (the truth 1.10 and a 4.6-m/s tailwind) for the rest of the
-            # flight, airspeed 14.1 m/s RMSE against the raw pitot's 2.2
+            # and a 10-m/s headwind (the truth 1.10 and a 4.1-m/s tailwind) for the rest of the
+            # flight, airspeed 14.1 m/s RMSE against the raw pitot's 2.2. The start's cost (an
+            # objective evaluation, 0.05 ms) is computed only where the cost also more than
+            # doubled from the previous tick's (the failures seen ended at 3.5 to 121 000 times the
+            # start's cost)
             start_cost = self.nlp.cost(w0, par)
             if not cost <= 2.0 * start_cost:
                 ok, status = False, f"step rejected (cost {start_cost:.3g} -> {cost:.3g})"
@@ -275,7 +279,7 @@ class MHE:
             self.failures += 1
             if not np.all(np.isfinite(w_opt)):
                 w_opt = w0  # keep the shifted previous solution
-        self._prev_w = w_opt
+        self._prev_w, self._last_cost = w_opt, cost
         x_first, p_first = self.nlp.first(w_opt)
         self._prev_first = (x_first, p_first, self.window[0][0])
         x_k, eu_k, p = self.nlp.last(w_opt)

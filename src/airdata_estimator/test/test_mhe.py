@@ -158,7 +158,8 @@ def test_the_cost_the_rti_solver_returns_is_the_windows_objective():
 def test_an_rti_step_that_more_than_doubles_the_cost_is_rejected():
     """MHE.step: the tick's SQP steps end at more than twice the cost of the shifted previous
     solution they started from (seen on a straight Aerosonde flight: 33.5 -> 3.1e6, gamma 1.27
-    -> 1.73 for the rest of the flight): the start is kept, and the tick counts as a failure."""
+    -> 1.73 for the rest of the flight): the start is kept, and the tick counts as a failure.
+    (Here the cost also went up 1000 times from the previous tick's, where the check looks.)"""
     from airdata_estimator.mhe import MHE
     from airdata_estimator.settings import load_settings
 
