@@ -24,7 +24,7 @@ import math
 import numpy as np
 
 from .aerodynamics import Deflections
-from .airframe import Airframe, Tuning
+from .airframe import Airframe
 from .dynamics import InertiaTerms, airflow_of_state, derivatives
 from .rotations import R_nb, quaternion_to_euler, wrap_angle
 from .trim import Trim, trim_state
@@ -58,9 +58,9 @@ def _partial(f, x0: float, h: float) -> float:
     return (f(x0 + h) - f(x0 - h)) / (2.0 * h)
 
 
-def design_gains(af: Airframe, trim: Trim, tuning: Tuning | None = None) -> Gains:
-    """Gains from the linearised model at ``trim`` (Beard & McLain eq. 6.x, see module doc);
-    ``tuning`` by default the airframe's (its file's ``autopilot`` section)."""
+def design_gains(af: Airframe, trim: Trim) -> Gains:
+    """Gains from the linearised model at ``trim`` (Beard & McLain eq. 6.x, see module doc)
+    with the airframe's tuning (its file's ``autopilot`` section)."""
     inertia = InertiaTerms.of(af)
     Va = trim.airspeed
     x0 = trim.state()
@@ -95,7 +95,7 @@ def design_gains(af: Airframe, trim: Trim, tuning: Tuning | None = None) -> Gain
     a_V1 = -_partial(lambda V: V_dot(trim_state(V, trim.alpha, trim.beta, trim.phi, trim.theta), d0), Va, 1e-3)
     a_V2 = _partial(lambda dt: V_dot(x0, dataclasses.replace(d0, throttle=dt)), d0.throttle, 1e-4)
 
-    t = af.autopilot if tuning is None else tuning
+    t = af.autopilot
     kp_phi = t.delta_a_max / t.e_phi_max * math.copysign(1.0, a_phi2)
     wn_phi = math.sqrt(abs(a_phi2) * t.delta_a_max / t.e_phi_max)
     kd_phi = (2.0 * t.zeta_phi * wn_phi - a_phi1) / a_phi2
@@ -149,11 +149,11 @@ class PI:
 class Autopilot:
     """``update(x, wind_ned, command, dt) -> Deflections``, called every integration step."""
 
-    def __init__(self, af: Airframe, trim: Trim, tuning: Tuning | None = None):
+    def __init__(self, af: Airframe, trim: Trim):
         self.af = af
         self.trim = trim
-        self.tuning = tuning = af.autopilot if tuning is None else tuning
-        self.gains = design_gains(af, trim, tuning)
+        self.tuning = tuning = af.autopilot
+        self.gains = design_gains(af, trim)
         gn = self.gains
         self._course = PI(gn.kp_chi, gn.ki_chi, -tuning.phi_max, tuning.phi_max)
         self._roll_i = 0.0
