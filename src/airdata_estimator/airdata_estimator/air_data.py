@@ -73,12 +73,18 @@ with a standard deviation, a validity flag and the stall margin.
      same output with the gust set to zero; the total wind takes the airspeed's along body x
      and Va times alpha_aero's along body z. A gust that does not average out is what a wrong
      pitot scale or lift line looks like inside a window (strong turbulence: the module);
-   - stall margin = alpha_aero - stall_alpha (rad; negative below the stall angle), the
-     standard deviation of alpha_aero; ``stall_warning`` when alpha's 2-sigma upper bound
-     passes the stall angle. Not gated by ``alpha_valid``, by choice: where alpha is
-     uncertain its band is wide and the warning comes at a lower alpha, which is what an
-     uncertain margin should do; a flag that silenced it there would hide the warning exactly
-     when the estimate cannot rule a stall out.
+   - stall margin = alpha_s - stall_alpha (rad; negative below the stall angle), alpha_s the
+     two alphas weighted by their inverse variances (:func:`stall_alpha_estimate`), with its
+     standard deviation; ``stall_warning`` when alpha_s's 2-sigma upper bound passes the stall
+     angle. Not gated by ``alpha_valid``, by choice: where alpha is uncertain its band is wide
+     and the warning comes at a lower alpha, which is what an uncertain margin should do; a
+     flag that silenced it there would hide the warning exactly when the estimate cannot rule
+     a stall out. Until 2026-12-20 alpha_s was alpha_aero alone, and where the lift line is
+     not learnt yet alpha_aero is unknown while alpha_wind is not: on the real ALFA flight
+     (`real`) K C_Lalpha was 0-0.05 for the first 12 s after 60 s, alpha_aero's standard
+     deviation up to 38 rad, and the warning was up on 80 % of those ticks while alpha_wind
+     said 0.1-2 deg +- 0.7 deg. Near the stall the inverted lift line also reads low (a real
+     C_L bends below the line eq. 1 fits), where the wind triangle does not;
 
 ``beta_valid``: the estimate is valid and beta's standard deviation is at most
 ``Settings.beta_valid_std``: in straight flight the lateral wind is not observable, its
@@ -140,7 +146,7 @@ class AirData:
     pitot_fault: bool
     pitot_status: str  # the monitor's word: ok, no data, inconsistent, ...
     beta_valid: bool
-    stall_margin: float  # rad, alpha_aero - stall_alpha
+    stall_margin: float  # rad, alpha_s - stall_alpha (stall_alpha_estimate)
     stall_margin_std: float  # rad
     stall_warning: bool
     wind_valid: bool  # the total wind: valid and its horizontal standard deviation <= wind_valid_std
@@ -213,6 +219,23 @@ def with_unswept_heading(e: Estimate, sample: Sample, prior: float, prior_std: f
     a[NX + 0], a[NX + 1], a[NX + 5] = -m * math.cos(yaw), -m * math.sin(yaw), 1.0
     var = prior_std ** 2 + (gamma - prior) ** 2
     return dataclasses.replace(e, cov=np.array(e.cov, float) + share * var * np.outer(a, a))
+
+
+def stall_alpha_estimate(alpha_aero: float, std_aero: float, alpha_wind: float, std_wind: float) -> tuple[float, float]:
+    """The alpha of the stall margin, rad, and its standard deviation, rad: alpha_aero and
+    alpha_wind (eq. 1 and eq. 2) weighted by their inverse variances, w = std_wind^2 /
+    (std_aero^2 + std_wind^2) on alpha_aero. The two share the estimate's Va and wind, so
+    their errors are correlated by an unknown amount; the standard deviation is w std_aero +
+    (1 - w) std_wind, the weighted mean's for fully correlated errors and an upper bound for
+    any correlation (with independent errors it would be smaller). A non-finite or zero
+    standard deviation: the other alpha alone if that one's is finite and positive, else
+    alpha_aero with its own."""
+    ok_a = math.isfinite(std_aero) and std_aero > 0.0 and math.isfinite(alpha_aero)
+    ok_w = math.isfinite(std_wind) and std_wind > 0.0 and math.isfinite(alpha_wind)
+    if not (ok_a and ok_w):
+        return (alpha_wind, std_wind) if ok_w else (alpha_aero, std_aero)
+    w = std_wind ** 2 / (std_aero ** 2 + std_wind ** 2)
+    return w * alpha_aero + (1.0 - w) * alpha_wind, w * std_aero + (1.0 - w) * std_wind
 
 
 def horizontal_std(cov: np.ndarray) -> float:
@@ -482,13 +505,14 @@ class AirDataEstimator:
         pulled_lately = sample.t - self.last_pull_t <= s.cross_check_span
         floor = max(s.wind_s_std_floor, s.cross_check_fit_error) if pulled_lately else s.wind_s_std_floor
         e = with_steady_wind_floor(e, floor)
-        margin = e.alpha_aero - s.stall_alpha
+        alpha_s, alpha_s_std = stall_alpha_estimate(e.alpha_aero, sd["alpha_aero"], e.alpha_wind, sd["alpha_wind"])
+        margin = alpha_s - s.stall_alpha
         return AirData(
             estimate=e, airspeed_std=sd["airspeed"], alpha_aero_std=sd["alpha_aero"], alpha_wind_std=sd["alpha_wind"],
             beta_std=sd["beta"], wind_cov=sd["wind_cov"], pitot_fault=fault, pitot_status=self.monitor.status,
             beta_valid=bool(e.valid and sd["beta"] <= s.beta_valid_std),
-            stall_margin=margin, stall_margin_std=sd["alpha_aero"],
-            stall_warning=bool(e.valid and margin + 2.0 * sd["alpha_aero"] > 0.0),
+            stall_margin=margin, stall_margin_std=alpha_s_std,
+            stall_warning=bool(e.valid and margin + 2.0 * alpha_s_std > 0.0),
             wind_valid=bool(e.valid and horizontal_std(sd["wind_cov"]) <= s.wind_valid_std),
             alpha_valid=bool(e.valid and sd["alpha_aero"] <= s.alpha_valid_std),
             airspeed_valid=bool(e.valid and sd["airspeed"] <= s.airspeed_valid_std))

@@ -446,7 +446,8 @@ class EstimatorNode(Node):
         air.stall_warning = out.stall_warning
         if out.stall_warning:
             self._warn_throttled("stall", lambda: (
-                f"stall warning: alpha {math.degrees(est.alpha_aero):.1f} deg, 2-sigma bound past the stall angle "
+                f"stall warning: alpha {math.degrees(out.stall_margin + self.settings.stall_alpha):.1f} deg, "
+                f"2-sigma bound past the stall angle "
                 f"{math.degrees(self.settings.stall_alpha):.1f} deg"))
         if out.pitot_fault:
             self._warn_throttled("pitot", lambda: (f"pitot fault: {out.pitot_status}; airspeed from the "

@@ -21,6 +21,11 @@ Where the fault's start is known (``fault_at``: the simulator's ``--fault KIND@T
 then on are not false (a blocked pitot can be found before its reading is 1 m/s off, which
 may take minutes), the detection is the first alarm from then (its delay after the fault
 became visible negative when it came first), and the airspeed RMSE counts from the start.
+With the estimate's stall angle (the estimator's ``stall_alpha``; ``evaluate --stall-alpha``,
+default the settings' default), the stall margin is scored as the alpha it holds, margin +
+stall angle, against the true alpha (``stall_margin_deg``, beside the alpha baseline, with its
+coverage), and the share of ticks with ``stall_warning`` is given beside the largest true
+alpha (``stall``).
 """
 from __future__ import annotations
 
@@ -41,7 +46,8 @@ PAPER_MHE = {"alpha_aero_deg": 0.25, "alpha_wind_deg": 0.93, "beta_deg": 1.06, "
 PAPER_EKF = {"alpha_aero_deg": 1.16, "beta_deg": 9.34, "airspeed_mps": 0.18}
 COVERED = {"airspeed_mps": "airspeed_std", "alpha_aero_deg": "alpha_aero_std", "alpha_wind_deg": "alpha_wind_std",
            "beta_deg": "beta_std", "wind_n_mps": "wind_n_std", "wind_e_mps": "wind_e_std", "wind_d_mps": "wind_d_std",
-           "wind_s_n_mps": "wind_s_n_std", "wind_s_e_mps": "wind_s_e_std", "wind_s_d_mps": "wind_s_d_std"}
+           "wind_s_n_mps": "wind_s_n_std", "wind_s_e_mps": "wind_s_e_std", "wind_s_d_mps": "wind_s_d_std",
+           "stall_margin_deg": "stall_margin_std"}
 VISIBLE_MPS = 1.0  # m/s: a pitot fault is visible once the reading is this far off the healthy one
 
 
@@ -89,13 +95,14 @@ class Evaluation:
     wind_valid: dict[str, float] = dataclasses.field(default_factory=dict)
     alpha_valid: dict[str, float] = dataclasses.field(default_factory=dict)
     airspeed_valid: dict[str, float] = dataclasses.field(default_factory=dict)
+    stall: dict[str, float | None] = dataclasses.field(default_factory=dict)  # the stall margin's warnings
 
     def as_json(self) -> dict:
         return {"skip_s": self.skip_s, "rmse": self.rmse, "baselines": self.baselines,
                 "coefficients": self.coefficients, "ticks_evaluated": self.n_ticks,
                 "coverage_2sigma": self.coverage, "beta_valid": self.beta_valid, "pitot_fault": self.pitot_fault,
                 "wind_valid": self.wind_valid, "alpha_valid": self.alpha_valid,
-                "airspeed_valid": self.airspeed_valid}
+                "airspeed_valid": self.airspeed_valid, "stall": self.stall}
 
 
 def _on_flagged(flag: np.ndarray, keep: np.ndarray, err: dict, base: dict, names: dict[str, str]) -> dict[str, float]:
@@ -110,9 +117,12 @@ def _on_flagged(flag: np.ndarray, keep: np.ndarray, err: dict, base: dict, names
 
 
 def evaluate(est: dict[str, np.ndarray], truth: dict[str, np.ndarray], skip_s: float = 100.0,
-             reference: dict[str, float] | None = None, fault_at: float | None = None) -> Evaluation:
+             reference: dict[str, float] | None = None, fault_at: float | None = None,
+             stall_alpha: float | None = None) -> Evaluation:
     """RMSE of ``est`` against ``truth`` (aligned on the estimate's times), after ``skip_s``;
-    ``fault_at``: a pitot fault's start, s, where it is known (module docstring)."""
+    ``fault_at``: a pitot fault's start, s, where it is known (module docstring);
+    ``stall_alpha``: the estimate's stall angle, rad (the estimator's setting), to score its
+    ``stall_margin`` (module docstring; None: not scored)."""
     t_est, t_tr = est["t"], truth["t"]
     if t_est.size == 0:
         raise FlightLogError("the estimate has no rows")
@@ -147,6 +157,15 @@ def evaluate(est: dict[str, np.ndarray], truth: dict[str, np.ndarray], skip_s: f
         "wind_e_mps": -tr["true_wind_e"],
         "wind_d_mps": -tr["true_wind_d"],
     }
+    stall: dict[str, float | None] = {}
+    if stall_alpha is not None and "stall_margin" in est:  # its error is its alpha's (module docstring)
+        err["stall_margin_deg"] = (est["stall_margin"] + stall_alpha - tr["true_alpha"]) * deg
+        base["stall_margin_deg"] = alpha_trivial
+        warned = keep & (est["stall_warning"] > 0.5)
+        stall = {"stall_alpha_deg": stall_alpha * deg, "warning_share": float(warned.sum() / max(keep.sum(), 1)),
+                 "true_alpha_max_deg": float(np.max(tr["true_alpha"][keep]) * deg) if keep.any() else None,
+                 "true_alpha_max_warned_deg": float(np.max(tr["true_alpha"][warned]) * deg) if warned.any()
+                 else None}
     rmse = {k: _rmse(v[keep]) for k, v in err.items()}
     baselines = {k: _rmse(v[keep]) for k, v in base.items()}
     coefficients = {"kcl0_final": float(est["kcl0"][-1]), "kclalpha_final": float(est["kclalpha"][-1]),
@@ -186,7 +205,7 @@ def evaluate(est: dict[str, np.ndarray], truth: dict[str, np.ndarray], skip_s: f
     series = {"t": t, **{f"err_{k}": v for k, v in err.items()}, "wind_err_body": body_err.reshape(-1, 3),
               **{k: est[k] for k in ("kcl0", "kclalpha", "gamma", "kcl0_std", "kclalpha_std", "gamma_std")}}
     return Evaluation(skip_s, rmse, baselines, coefficients, int(keep.sum()), series, coverage, beta_valid,
-                      pitot_fault, wind_valid, alpha_valid, airspeed_valid)
+                      pitot_fault, wind_valid, alpha_valid, airspeed_valid, stall)
 
 
 def _pitot_fault_scores(t, est, tr, err, fault_at: float | None = None) -> dict[str, float | None]:
@@ -232,6 +251,12 @@ def format_table(ev: Evaluation, label: str = "estimate") -> str:
     if "wind_s_n_mps" in ev.rmse:
         lines.append("steady wind against the simulator's: " + ", ".join(
             f"{a} {ev.rmse[f'wind_s_{a}_mps']:.3f} m/s (no wind {ev.baselines[f'wind_s_{a}_mps']:.3f})" for a in "ned"))
+    if ev.stall:
+        st = ev.stall
+        lines.append(f"stall margin (stall angle {st['stall_alpha_deg']:.1f} deg): RMSE "
+                     f"{ev.rmse['stall_margin_deg']:.3f} deg (baseline {ev.baselines['stall_margin_deg']:.3f}); "
+                     f"stall warning on {100 * st['warning_share']:.1f} % of the ticks"
+                     + ("" if st["true_alpha_max_deg"] is None else f"; true alpha at most {st['true_alpha_max_deg']:.1f} deg"))
     if ev.coverage:
         lines.append("coverage of the 2-sigma band (share of ticks within 2 std; ~0.95 if the std is right): "
                      + ", ".join(f"{k} {v:.2f}" for k, v in ev.coverage.items()))

@@ -5,7 +5,8 @@ import math
 import numpy as np
 import pytest
 
-from airdata_estimator.air_data import AirDataEstimator, off_fit, output_uncertainty, wind_covariance
+from airdata_estimator.air_data import (AirDataEstimator, off_fit, output_uncertainty, stall_alpha_estimate,
+                                       wind_covariance)
 from airdata_estimator import pitot_monitor
 from airdata_estimator.pitot_monitor import PitotMonitor, body_z_acceleration, kinematic_misfit
 from airdata_estimator.samples import Estimate, Sample, SolverInfo, rotation_nb, slow_std
@@ -746,3 +747,32 @@ def test_airspeed_valid_falls_until_the_heading_has_swept_and_where_its_std_exce
         assert last.estimate.valid and last.airspeed_valid == expected, overrides
         assert (last.airspeed_std <= air.s.airspeed_valid_std) == expected
         assert last.row()[OUTPUT_COLUMNS.index("airspeed_valid")] == float(expected)
+
+
+def test_the_stall_margins_alpha_weights_the_two_alphas_by_their_inverse_variances():
+    """stall_alpha_estimate: w = s_w^2 / (s_a^2 + s_w^2) on alpha_aero; std w s_a + (1 - w) s_w."""
+    alpha, std = stall_alpha_estimate(0.10, 0.01, 0.04, 0.02)
+    assert alpha == pytest.approx(0.8 * 0.10 + 0.2 * 0.04) and std == pytest.approx(0.8 * 0.01 + 0.2 * 0.02)
+    assert stall_alpha_estimate(0.1, 0.02, 0.2, 0.02) == pytest.approx((0.15, 0.02))
+    # a lift line not learnt yet (alpha_aero unknown): the wind triangle's alone, and back
+    assert stall_alpha_estimate(0.3, math.inf, 0.02, 0.01) == (0.02, 0.01)
+    assert stall_alpha_estimate(0.3, 40.0, 0.02, 0.01) == pytest.approx((0.02, 0.01), abs=1e-5)  # std + w 40 rad
+    assert stall_alpha_estimate(0.05, 0.01, math.nan, math.nan) == (0.05, 0.01)
+    assert stall_alpha_estimate(0.05, 0.01, 0.04, 0.0) == (0.05, 0.01)
+
+
+def test_the_stall_margins_standard_deviation_bounds_the_weighted_mean_for_any_correlation():
+    """Monte Carlo (fixed seed): with the two alphas' errors correlated by rho in [-0.9, 1], the
+    weighted mean's spread is at most the standard deviation given, and equals it at rho = 1."""
+    rng = np.random.default_rng(11)
+    s_a, s_w = 0.02, 0.01
+    _, std = stall_alpha_estimate(0.0, s_a, 0.0, s_w)
+    for rho in (-0.9, 0.0, 0.5, 0.9, 1.0):
+        z1, z2 = rng.standard_normal((2, 200_000))
+        e_a, e_w = s_a * z1, s_w * (rho * z1 + math.sqrt(1.0 - rho ** 2) * z2)
+        fused = np.array([stall_alpha_estimate(a, s_a, w, s_w)[0] for a, w in zip(e_a[:2000], e_w[:2000])])
+        w = s_w ** 2 / (s_a ** 2 + s_w ** 2)
+        assert fused == pytest.approx(w * e_a[:2000] + (1 - w) * e_w[:2000])
+        spread = float(np.std(w * e_a + (1 - w) * e_w))
+        assert spread <= std * 1.005, rho
+    assert spread == pytest.approx(std, rel=0.01)  # rho = 1

@@ -143,3 +143,23 @@ def test_airspeed_is_scored_on_the_airspeed_valid_ticks_beside_the_raw_pitot_the
     assert ev.as_json()["airspeed_valid"] == a
     del est["airspeed_valid"]
     assert evaluate(est, truth).airspeed_valid == {}
+
+
+def test_the_stall_margin_is_scored_as_its_alpha_with_the_warnings_beside_the_true_alpha():
+    """stall_margin + the stall angle against the true alpha; its coverage; the warnings' share."""
+    est, truth = _series()
+    n = est["t"].size
+    stall = 0.267
+    est["stall_margin"] = np.full(n, 0.05 + np.radians(0.5) - stall)  # alpha 0.5 deg high
+    est["stall_margin_std"] = np.where(np.arange(n) % 2 == 0, np.radians(0.3), np.radians(0.2))  # covers half
+    est["stall_warning"] = (np.arange(n) % 4 == 0).astype(float)
+    ev = evaluate(est, truth, skip_s=100.0, stall_alpha=stall)
+    assert ev.rmse["stall_margin_deg"] == pytest.approx(0.5)
+    assert ev.baselines["stall_margin_deg"] == pytest.approx(0.0, abs=1e-9)  # pitch - flight path is exact here
+    assert ev.coverage["stall_margin_deg"] == pytest.approx(0.5, abs=0.01)
+    keep = est["t"] >= 100.0 - 1e-9
+    assert ev.stall["warning_share"] == pytest.approx((keep & (est["stall_warning"] > 0.5)).sum() / keep.sum())
+    assert ev.stall["true_alpha_max_deg"] == pytest.approx(np.degrees(0.05))
+    assert "stall warning on 25.0 % of the ticks; true alpha at most 2.9 deg" in format_table(ev)
+    assert ev.as_json()["stall"] == ev.stall
+    assert "stall_margin_deg" not in evaluate(est, truth).rmse  # without the stall angle: not scored

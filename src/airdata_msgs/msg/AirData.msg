@@ -55,8 +55,9 @@ bool wind_valid
 # airspeed then comes from the aerodynamic model.
 bool pitot_fault
 
-# Stall margin: alpha_aero minus the configured stall angle (estimator setting stall_alpha),
-# rad; negative below the stall angle. stall_warning: alpha_aero + 2 sigma is past it.
+# Stall margin: alpha_s minus the configured stall angle (estimator setting stall_alpha),
+# rad; negative below the stall angle. alpha_s: alpha_aero and alpha_wind weighted by their
+# inverse variances (air_data.stall_alpha_estimate). stall_warning: alpha_s + 2 sigma is past it.
 float64 stall_margin
 float64 stall_margin_variance        # rad^2
 bool stall_warning
