@@ -192,6 +192,35 @@ def kinematic_misfit(pitot: np.ndarray, axis: np.ndarray, n_mean: int) -> float:
     return slow_std(axis[:, 0] - design @ coef, n_mean)
 
 
+class Hold:
+    """A yes/no decision with hold times (each check's "declared faulty after ... for T1 s,
+    healthy again after ... for T2 s"): ``update`` flips ``on`` once the condition for the
+    change (``declare`` while off, ``clear`` while on) has held on every tick for its time.
+    The two conditions of each check exclude each other (a level above the threshold, below
+    half of it), so one run does for both: at a flip the other condition's run is empty."""
+
+    def __init__(self, dt: float):
+        self.dt = dt
+        self.on = False
+        self._run = 0.0  # s the condition for the change has held
+
+    def update(self, declare: bool, clear: bool, declare_time: float, clear_time: float) -> bool:
+        """One tick; returns the decision."""
+        change, hold = (clear, clear_time) if self.on else (declare, declare_time)
+        self._run = self._run + self.dt if change else 0.0
+        if self._run >= hold - 1e-9:
+            self.on, self._run = not self.on, 0.0
+        return self.on
+
+    def set(self, on: bool) -> None:
+        """The decision made at once (no data, or data back that cannot be checked)."""
+        self.on, self._run = on, 0.0
+
+    def break_run(self) -> None:
+        """A tick that cannot be judged: the decision stays, the run starts again."""
+        self._run = 0.0
+
+
 class FrozenCheck:
     """Does the pitot reading still move with the air (module docstring)? ``add`` per sample;
     ``ratio`` (the reading's slow standard deviation over the body-z acceleration's, m/s per
@@ -243,15 +272,18 @@ class InnovationCheck:
 
     def __init__(self, settings: Settings):
         self.s = settings
-        self.fault = False
+        self._hold = Hold(settings.dt)
         self.ratio = math.nan
         self._discrepancy = math.nan  # D smoothed over pitot_fault_tau, m/s
         self._ms = 0.0  # mean square of x_bx in healthy flight (a running mean, then first order), (m/s)^2
         self._n_ms = 0  # samples in it
         delay = max(1, int(round(SPREAD_DELAY * settings.rate)))
         self._ms_past: collections.deque = collections.deque([0.0], maxlen=delay)  # ... SPREAD_DELAY s ago
-        self._over = 0.0  # s above the threshold
-        self._under = 0.0  # s below half of it
+
+    @property
+    def fault(self) -> bool:
+        """The decision."""
+        return self._hold.on
 
     def update(self, sample: Sample, last: Estimate, sigma_u: float, withheld: bool, armed: bool) -> bool:
         """One tick: ``last`` the previous tick's (valid) estimate, ``sigma_u`` (m/s) the Dryden
@@ -276,18 +308,13 @@ class InnovationCheck:
         if not armed:
             self.skip()
             return self.fault
-        self._over = self._over + dt if self.ratio > threshold else 0.0
-        self._under = self._under + dt if self.ratio < 0.5 * threshold else 0.0
-        if not self.fault and self._over >= s.pitot_fault_time - 1e-9:
-            self.fault = True
-        elif self.fault and self._under >= s.pitot_clear_time - 1e-9:
-            self.fault = False
-        return self.fault
+        return self._hold.update(self.ratio > threshold, self.ratio < 0.5 * threshold,
+                                 s.pitot_fault_time, s.pitot_clear_time)
 
     def skip(self) -> None:
-        """A tick that cannot be checked: the decision stays, both runs break."""
+        """A tick that cannot be checked: the decision stays, its run breaks."""
         self.ratio = math.nan
-        self._over = self._under = 0.0
+        self._hold.break_run()
 
 
 class PitotMonitor:
@@ -295,11 +322,10 @@ class PitotMonitor:
         self.s = settings
         self.fault = False  # the pitot must not be used: no data, inconsistent with the lift, or frozen
         self.status = "ok"
-        self.frozen = False  # FrozenCheck's decision
+        self._frozen = Hold(settings.dt)  # FrozenCheck's decision
         self._frozen_check = FrozenCheck(settings) if settings.pitot_frozen_ratio > 0.0 else None
-        self._frozen_time = 0.0  # s frozen-looking (declaring) or moving again (clearing)
         self._innovation = InnovationCheck(settings) if settings.pitot_innovation_sigmas > 0.0 else None
-        self._lift_fault = False  # the lift check's (and no data's) decision
+        self._lift = Hold(settings.dt)  # the lift check's (and no data's) decision
         self._lift_status = "ok"
         self.statistic = math.nan  # smoothed e minus its long-term mean, NaN while not checkable
         self._smooth = math.nan  # smoothed e
@@ -308,8 +334,6 @@ class PitotMonitor:
         self._va_bar = math.nan  # m/s, V_a-bar (eq. 22) of the newest checked sample
         self._va_usual = 0.0  # m/s, the mean V_a-bar of the healthy checked samples
         self._fz: collections.deque = collections.deque(maxlen=max(1, int(round(settings.rate))))
-        self._over = 0.0  # s with |e| above the threshold
-        self._under = 0.0  # s with |e| below half of it
         self._spread2 = 0.0  # mean square of the statistic while healthy (over pitot_bias_tau)
         # ... as it was SPREAD_DELAY s ago: what sets the threshold (a fault's own growth must not)
         delay = max(1, int(round(SPREAD_DELAY * settings.rate)))
@@ -321,6 +345,11 @@ class PitotMonitor:
         # cross_check_fault_factor times larger, relaxing to 1 over pitot_bias_tau afterwards
         self.lift_suspect = False
         self._suspect_factor = 1.0
+
+    @property
+    def frozen(self) -> bool:
+        """FrozenCheck's decision (module docstring)."""
+        return self._frozen.on
 
     @property
     def frozen_ratio(self) -> float:
@@ -391,15 +420,11 @@ class PitotMonitor:
             return
         check.add(sample)
         if not check.moving:  # calm air (or no full window yet): the decision stays
-            self._frozen_time = 0.0
+            self._frozen.break_run()
             return
-        if self.frozen:  # moving with the air again?
-            change, hold = check.ratio >= CLEAR_FACTOR * s.pitot_frozen_ratio, s.pitot_clear_time
-        else:
-            change, hold = check.ratio < s.pitot_frozen_ratio and not check.explained, s.pitot_frozen_time
-        self._frozen_time = self._frozen_time + s.dt if change else 0.0
-        if self._frozen_time >= hold - 1e-9:
-            self.frozen, self._frozen_time = not self.frozen, 0.0
+        self._frozen.update(check.ratio < s.pitot_frozen_ratio and not check.explained,  # frozen-looking
+                            check.ratio >= CLEAR_FACTOR * s.pitot_frozen_ratio,  # moving with the air again
+                            s.pitot_frozen_time, s.pitot_clear_time)
 
     def update(self, sample: Sample, last: Estimate | None, sigma_u: float = math.nan) -> bool:
         """True if the pitot reading of ``sample`` must not be used. ``sigma_u`` (m/s): the
@@ -408,10 +433,10 @@ class PitotMonitor:
         was = self.fault
         self._relax_suspect_factor()
         self._update_frozen(sample)
-        self._lift_fault = self._update_lift(sample, last)
+        lift = self._update_lift(sample, last)
         innovation = self._update_innovation(sample, last, sigma_u, withheld=was)
-        self.fault = self._lift_fault or self.frozen or innovation
-        if self._lift_fault:
+        self.fault = lift or self.frozen or innovation
+        if lift:
             self.status = self._lift_status
         elif self.frozen:
             self.status = f"frozen (no response to the air: {self.frozen_ratio:.3f} m/s per m/s^2)"
@@ -437,16 +462,17 @@ class PitotMonitor:
         s, dt = self.s, self.s.dt
         self._fz.append(sample.fz)
         if not math.isfinite(sample.pitot):
-            self._lift_fault, self._lift_status, self.statistic = True, "no data", math.nan
-            self._over = self._under = 0.0
+            self._lift.set(True)
+            self._lift_status, self.statistic = "no data", math.nan
             return True
         e = self.consistency(sample, last)
         if not math.isfinite(e):
             if self._lift_status == "no data":  # data is back and cannot be checked: use it
-                self._lift_fault, self._lift_status = False, "ok"
+                self._lift.set(False)
+                self._lift_status = "ok"
             self.statistic = math.nan
-            self._over = self._under = 0.0  # an unchecked sample breaks a run; the smoothing holds
-            return self._lift_fault
+            self._lift.break_run()  # an unchecked sample breaks a run; the smoothing holds
+            return self._lift.on
         a = dt / max(s.pitot_fault_tau, dt)
         self._smooth = e if not math.isfinite(self._smooth) else self._smooth + a * (e - self._smooth)
         if not self.fault:  # the long-term mean: a running mean first, then first order (docstring)
@@ -461,12 +487,10 @@ class PitotMonitor:
         if not self.fault and level < threshold:  # its own spread in healthy flight
             self._spread2 += dt / max(s.pitot_bias_tau, dt) * (self.statistic ** 2 - self._spread2)
         self._spread2_past.append(self._spread2)
-        self._over = self._over + dt if level > threshold else 0.0
-        self._under = self._under + dt if level < 0.5 * threshold else 0.0
-        if not self._lift_fault and self._over >= s.pitot_fault_time - 1e-9:
-            self._lift_fault, self._lift_status = True, f"inconsistent with the lift ({100 * self.statistic:+.0f} %)"
-        elif self._lift_fault and self._under >= s.pitot_clear_time - 1e-9:
-            self._lift_fault, self._lift_status = False, "ok"
-        elif self._lift_fault and self._lift_status == "no data":
+        was = self._lift.on
+        fault = self._lift.update(level > threshold, level < 0.5 * threshold, s.pitot_fault_time, s.pitot_clear_time)
+        if fault and (not was or self._lift_status == "no data"):
             self._lift_status = f"inconsistent with the lift ({100 * self.statistic:+.0f} %)"
-        return self._lift_fault
+        elif was and not fault:
+            self._lift_status = "ok"
+        return fault

@@ -8,7 +8,7 @@ import pytest
 from airdata_estimator.air_data import (AirDataEstimator, off_fit, output_uncertainty, stall_alpha_estimate,
                                        wind_covariance)
 from airdata_estimator import pitot_monitor
-from airdata_estimator.pitot_monitor import PitotMonitor, body_z_acceleration, kinematic_misfit
+from airdata_estimator.pitot_monitor import Hold, PitotMonitor, body_z_acceleration, kinematic_misfit
 from airdata_estimator.samples import Estimate, Sample, SolverInfo, rotation_nb, slow_std
 from airdata_estimator.settings import SettingsError, load_settings
 
@@ -776,3 +776,24 @@ def test_the_stall_margins_standard_deviation_bounds_the_weighted_mean_for_any_c
         spread = float(np.std(w * e_a + (1 - w) * e_w))
         assert spread <= std * 1.005, rho
     assert spread == pytest.approx(std, rel=0.01)  # rho = 1
+
+
+def test_a_hold_flips_only_after_its_condition_held_for_its_time():
+    """pitot_monitor.Hold: declared after 1 s of ``declare`` (10 ticks at 0.1 s), not after 0.9
+    s broken by one tick; cleared after 3 s of ``clear``; a broken run starts again; ``set``
+    decides at once."""
+    h = Hold(0.1)
+    for _ in range(9):
+        assert not h.update(True, False, 1.0, 3.0)
+    h.break_run()  # one tick that cannot be judged
+    for _ in range(9):
+        assert not h.update(True, False, 1.0, 3.0)
+    assert h.update(True, False, 1.0, 3.0)  # the 10th tick of this run
+    assert h.update(True, False, 1.0, 3.0)  # declare holding while on changes nothing
+    for _ in range(29):
+        assert h.update(False, True, 1.0, 3.0)
+    assert not h.update(False, True, 1.0, 3.0)  # 30 ticks: 3 s
+    h.set(True)
+    assert h.on and h.update(False, False, 1.0, 3.0)  # stays on until clear holds
+    h.set(False)
+    assert not h.on
