@@ -28,7 +28,16 @@ with a standard deviation, a validity flag and the stall margin.
 3b. one course (``Settings.gamma_observable_heading``; ``real``): until the heading has swept
    that range since the start or a reset, the covariance takes gamma's variance about its
    prior along the ambiguity of gamma and the steady wind along the course
-   (``with_unswept_heading``); the estimate is unchanged;
+   (``with_unswept_heading``); the estimate is unchanged, but for one move: with
+   ``Settings.gamma_plausible_sigmas`` (``real``: 2.5) the published estimate is moved, by the
+   same share, along that ambiguity (with the lift line scaled so that eq. 1 still fits f_z)
+   until gamma is within that many of its prior standard deviations of its prior
+   (``with_plausible_scale``): on one course the data do not place gamma at all, the steady
+   wind's tight prior (0.003 m/s in ``real``, against gamma's 0.1) does, and in a 10 m/s
+   tailwind it put gamma at 1.82 (true 1.13) and the airspeed 10 m/s high. 2.5 sigma of 0.1:
+   a pitot reading up to 20 % low or high (gamma 0.83-1.25), as real installations do (the
+   realistic-sensors issue). The estimator, the pitot monitor and the lasting gust see the
+   estimate as the estimator made it;
 4. the standard deviations are propagated to first order from the estimate's covariance of
    (x, p) and the sensor noise; the AHRS error is not in the estimation model, so its
    standard deviation (``Settings.attitude_std``) is added where it acts:
@@ -219,6 +228,37 @@ def with_unswept_heading(e: Estimate, sample: Sample, prior: float, prior_std: f
     a[NX + 0], a[NX + 1], a[NX + 5] = -m * math.cos(yaw), -m * math.sin(yaw), 1.0
     var = prior_std ** 2 + (gamma - prior) ** 2
     return dataclasses.replace(e, cov=np.array(e.cov, float) + share * var * np.outer(a, a))
+
+
+def with_plausible_scale(e: Estimate, sample: Sample, s: Settings, share: float) -> Estimate:
+    """``e`` moved along one course's ambiguity (``with_unswept_heading``) by ``share`` (0..1) of
+    the way to gamma within ``s.gamma_plausible_sigmas`` prior standard deviations (P0) of its
+    prior (p0) (module docstring, 3b; 0: off, or gamma already there: ``e`` itself). The move
+    keeps what the measurements see: gamma by dg and the steady wind by -m t dg / cos(theta)
+    (m the reading, t the heading's horizontal unit vector, theta the pitch) leave eq. 24's
+    pitot row and u^b as they were, and K C_L0, K C_Lalpha times (V-bar_a / V-bar_a')^2 leave
+    eq. 1's f_z (exactly where the air-relative velocity is level, as alpha then does not
+    change; to first order otherwise); the outputs
+    take the change of eq. 2-4 and 1 inverted at the moved parameters (to first order alpha_aero
+    stays, the airspeed moves by about m dg). The covariance is not moved."""
+    sigmas = s.gamma_plausible_sigmas
+    if sigmas <= 0.0 or share <= 0.0 or not e.valid:
+        return e
+    prior, prior_std = s.p0[5], math.sqrt(s.P0[NX + 5])
+    gamma = float(e.p[5])
+    dg = share * (min(max(gamma, prior - sigmas * prior_std), prior + sigmas * prior_std) - gamma)
+    if dg == 0.0:
+        return e
+    ms, _ = model_sample(sample, s, e.x, e.p)  # as the estimator takes it (a missing reading predicted)
+    x_b = rotation_nb(*ms.euler)[0]  # body x in NED: its horizontal part, t cos(theta), takes the wind
+    p = np.array(e.p, float)
+    p[0:2] -= ms.pitot * dg * x_b[0:2] / max(float(x_b[0:2] @ x_b[0:2]), 0.25)
+    p[5] += dg
+    u = input_vector(ms)
+    p[3:5] *= (float(evaluate("vbar", u, e.p)[0]) / max(float(evaluate("vbar", u, p)[0]), 1.0)) ** 2
+    d = evaluate("outputs", e.x, u, p, ms.fz) - evaluate("outputs", e.x, u, e.p, ms.fz)
+    return dataclasses.replace(e, p=p, airspeed=e.airspeed + float(d[0]), alpha_aero=e.alpha_aero + float(d[1]),
+                               alpha_wind=e.alpha_wind + float(d[2]), beta=e.beta + float(d[3]))
 
 
 def stall_alpha_estimate(alpha_aero: float, std_aero: float, alpha_wind: float, std_wind: float) -> tuple[float, float]:
@@ -484,11 +524,12 @@ class AirDataEstimator:
         if self.turbulence is not None:
             self.turbulence.update(e, s.w6(e.p[0:3]))
         e = self._cross_checked(e, sample, fault)
+        if self.gust_mean is not None and e.valid:  # the estimator's estimate, not the published one
+            self.gust_mean.update(gust_offsets(e, sample, s))
         if s.gamma_observable_heading > 0.0:  # one course: gamma known no better than its prior
             unswept = max(0.0, 1.0 - self.heading_swept(sample.euler[2]) / s.gamma_observable_heading)
-            e = with_unswept_heading(e, sample, s.p0[5], math.sqrt(s.P0[NX + 5]), unswept)
-        if self.gust_mean is not None and e.valid:
-            self.gust_mean.update(gust_offsets(e, sample, s))
+            e = with_unswept_heading(with_plausible_scale(e, core_sample, s, unswept), sample, s.p0[5],
+                                     math.sqrt(s.P0[NX + 5]), unswept)
         # the pitot monitor's lift_suspect, from the next tick: the steady wind off the circle
         # fit (the lift line was learnt on a wrong airspeed; NaN without a fit: no; on beyond
         # cross_check_suspect_factor times the fit's error, off within it), or, within

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from airdata_estimator.air_data import (AirDataEstimator, off_fit, output_uncertainty, stall_alpha_estimate,
-                                       wind_covariance)
+                                       wind_covariance, with_plausible_scale)
 from airdata_estimator import pitot_monitor
 from airdata_estimator.pitot_monitor import Hold, PitotMonitor, body_z_acceleration, kinematic_misfit
 from airdata_estimator.samples import Estimate, Sample, SolverInfo, rotation_nb, slow_std
@@ -797,3 +797,36 @@ def test_a_hold_flips_only_after_its_condition_held_for_its_time():
     assert h.on and h.update(False, False, 1.0, 3.0)  # stays on until clear holds
     h.set(False)
     assert not h.on
+
+
+def test_on_one_course_a_gamma_out_of_its_prior_is_moved_along_the_ambiguity_the_measurements_keep():
+    """with_plausible_scale: north at 28 m/s over ground, the estimate's steady wind 0 and gamma
+    1.8 (a 10 m/s tailwind taken as pitot scale). Moved to gamma 1.25 (prior 1, sigma 0.1, 2.5
+    sigma), the wind along the course takes the rest: eq. 24's f_z and u^b and the reading the
+    estimate predicts are those of before, the airspeed is m dg lower, alpha unchanged (level);
+    half the share moves half way; a gamma within the bound, share 0 or the setting 0: no move."""
+    from airdata_estimator.model import evaluate as model_eval
+    from airdata_estimator.samples import input_vector, predicted_pitot
+    s = load_settings("real")
+    assert s.gamma_plausible_sigmas == 2.5 and load_settings("default").gamma_plausible_sigmas == 0.0
+    v_ground, gamma = 28.0, 1.8
+    reading = v_ground * math.cos(ALPHA) / gamma
+    sample = Sample(0.0, -v_ground ** 2 * (K0 + KA * ALPHA), 0.0, (v_ground, 0.0, 0.0), (0.0, ALPHA, 0.0), reading, 100.0)
+    p = np.array([0.0, 0.0, 0.0, K0, KA, gamma])
+    e = Estimate(0.0, np.zeros(3), p, np.eye(9) * 1e-4, v_ground, ALPHA, ALPHA, 0.0, True, OK)
+    moved = with_plausible_scale(e, sample, s, 1.0)
+    assert moved.p[5] == pytest.approx(1.25)
+    assert moved.p[0] == pytest.approx(reading * 0.55 / math.cos(ALPHA)) and moved.p[1] == pytest.approx(0.0, abs=1e-12)
+    u = input_vector(sample)
+    assert model_eval("h", e.x, u, moved.p) == pytest.approx(model_eval("h", e.x, u, e.p), rel=1e-9)
+    assert predicted_pitot(sample, e.x, moved.p) == pytest.approx(reading)
+    assert moved.airspeed == pytest.approx(v_ground - reading * 0.55 / math.cos(ALPHA))
+    assert moved.airspeed == pytest.approx(1.25 * reading / math.cos(ALPHA))  # gamma m / cos(alpha)
+    assert moved.alpha_wind == pytest.approx(ALPHA) and moved.alpha_aero == pytest.approx(ALPHA)
+    assert with_plausible_scale(e, sample, s, 0.5).p[5] == pytest.approx(1.8 - 0.5 * 0.55)
+    assert with_plausible_scale(e, sample, s, 0.0) is e
+    inside = dataclasses.replace(e, p=np.array([0.0, 0.0, 0.0, K0, KA, 1.2]))
+    assert with_plausible_scale(inside, sample, s, 1.0) is inside
+    assert with_plausible_scale(e, sample, load_settings("real", gamma_plausible_sigmas=0.0), 1.0) is e
+    with pytest.raises(SettingsError, match="gamma_plausible_sigmas"):
+        load_settings("real", gamma_plausible_sigmas=-1.0)

@@ -78,6 +78,13 @@ lift_excitation_fz: 0.5
 # coverage 0.00-0.39 -> 1.00 where the wind blew along the course; the paper flight's first
 # 100 s (seed 20) 0.74 -> 1.00; after 100 s unchanged (its circles start at 40 s).
 gamma_observable_heading: 3.1416
+# ... and there the published estimate (not the estimator's) is moved along that ambiguity
+# until gamma is within 2.5 of its prior standard deviations (0.1) of its prior 1, i.e. a
+# pitot reading at most 20 % low or high (gamma 0.75-1.25: the realistic-sensors issue's
+# "pitot installations read 10-20 % off"), set before any run (air_data.with_plausible_scale):
+# on one course gamma is where the steady wind's tight prior puts it (1.82 for 1.13 in a 10
+# m/s tailwind). Measured 2026-12-20 (docs/realistic-sensors-notes.md, "One course"):
+gamma_plausible_sigmas: 2.5
 x0: [0.0, 0.0, 0.0]
 p0: [0.0, 0.0, 0.0, 0.01, 0.0, 1.0]
 P0: [1.0e-5, 1.0e-5, 1.0e-5, 1.0e-2, 1.0e-2, 1.0e-5, 1.0e-5, 3.0e-3, 1.0e-2]   # eq. 55 with gamma free (sigma 0.1)
