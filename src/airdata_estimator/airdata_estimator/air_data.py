@@ -207,7 +207,8 @@ def with_cross_check(e: Estimate, fit_wind_ne: np.ndarray | None, fit_error: flo
     return dataclasses.replace(e, cov=cov)
 
 
-def with_unswept_heading(e: Estimate, sample: Sample, prior: float, prior_std: float, share: float) -> Estimate:
+def with_unswept_heading(e: Estimate, sample: Sample, prior: float, prior_std: float, share: float,
+                         cross_std: float = 0.0) -> Estimate:
     """``e`` with gamma's variance about its prior added along the ambiguity of one course
     (Settings.gamma_observable_heading), times ``share`` (0..1: how far the heading is from
     having swept that range). Eq. 24's pitot row holds u_r = gamma m (m the reading), and along
@@ -218,7 +219,12 @@ def with_unswept_heading(e: Estimate, sample: Sample, prior: float, prior_std: f
     correlation. s^2 = prior_std^2 + (gamma - prior)^2: gamma's prior variance, and as far as
     the estimate has moved from its prior (``prior``), that distance too, since on one course
     it moved there on the steady wind's tight prior, not on information (in a 10 m/s tailwind
-    gamma 1.82 of 1.13)."""
+    gamma 1.82 of 1.13). The steady wind across the course (n = (-sin psi, cos psi)) is seen
+    by no row of eq. 24 on one course either (the pitot sees body x, f_z body z; the circles
+    that show it have not been flown), so it is known no better than a wind's prior:
+    ``cross_std`` (m/s, Settings.wind_unswept_std; 0: none) adds share cross_std^2 n n'
+    (before 2026-12-20 beta's 2-sigma band covered its error on 0.64-0.88 of the ticks of three
+    straight flights, its standard deviation holding only the steady wind's floor there)."""
     if share <= 0.0 or not e.valid:
         return e
     gamma = float(e.p[5])
@@ -226,8 +232,11 @@ def with_unswept_heading(e: Estimate, sample: Sample, prior: float, prior_std: f
     yaw = sample.euler[2]
     a = np.zeros(NX + NP)
     a[NX + 0], a[NX + 1], a[NX + 5] = -m * math.cos(yaw), -m * math.sin(yaw), 1.0
+    n = np.zeros(NX + NP)
+    n[NX + 0], n[NX + 1] = -math.sin(yaw), math.cos(yaw)
     var = prior_std ** 2 + (gamma - prior) ** 2
-    return dataclasses.replace(e, cov=np.array(e.cov, float) + share * var * np.outer(a, a))
+    extra = var * np.outer(a, a) + cross_std ** 2 * np.outer(n, n)
+    return dataclasses.replace(e, cov=np.array(e.cov, float) + share * extra)
 
 
 def with_plausible_scale(e: Estimate, sample: Sample, s: Settings, share: float) -> Estimate:
@@ -529,7 +538,7 @@ class AirDataEstimator:
         if s.gamma_observable_heading > 0.0:  # one course: gamma known no better than its prior
             unswept = max(0.0, 1.0 - self.heading_swept(sample.euler[2]) / s.gamma_observable_heading)
             e = with_unswept_heading(with_plausible_scale(e, core_sample, s, unswept), sample, s.p0[5],
-                                     math.sqrt(s.P0[NX + 5]), unswept)
+                                     math.sqrt(s.P0[NX + 5]), unswept, s.wind_unswept_std)
         # the pitot monitor's lift_suspect, from the next tick: the steady wind off the circle
         # fit (the lift line was learnt on a wrong airspeed; NaN without a fit: no; on beyond
         # cross_check_suspect_factor times the fit's error, off within it), or, within

@@ -156,6 +156,10 @@ class Settings:
     # within this many of its prior standard deviations (P0) of its prior (p0), by the same
     # share (air_data.with_plausible_scale; 0: off). The estimator itself is not moved.
     gamma_plausible_sigmas: float = 0.0
+    # ... and the steady wind across the course, seen by no row of eq. 24 on one course, is
+    # known no better than this, m/s (a wind's prior; air_data.with_unswept_heading, by the
+    # same share; 0: off).
+    wind_unswept_std: float = 0.0
     # Cross-check of the steady wind (circle_fit.py, air_data.with_cross_check): a least-squares
     # wind-triangle fit over the last cross_check_span seconds (s; 0: off) once they hold a full
     # circle; where the estimate's steady wind is farther from it than cross_check_fit_error
@@ -346,6 +350,8 @@ class Settings:
             raise SettingsError("'gamma_observable_heading' must be non-negative (0: off), rad")
         if not self.gamma_plausible_sigmas >= 0.0:
             raise SettingsError("'gamma_plausible_sigmas' must be non-negative (0: off)")
+        if not self.wind_unswept_std >= 0.0:
+            raise SettingsError("'wind_unswept_std' must be non-negative (0: off), m/s")
         if not self.lift_excitation_fz >= 0.0:
             raise SettingsError("'lift_excitation_fz' must be non-negative (0: off), m/s^2")
         if not self.turbulence_mean_tau >= 0.0:

@@ -830,3 +830,24 @@ def test_on_one_course_a_gamma_out_of_its_prior_is_moved_along_the_ambiguity_the
     assert with_plausible_scale(e, sample, load_settings("real", gamma_plausible_sigmas=0.0), 1.0) is e
     with pytest.raises(SettingsError, match="gamma_plausible_sigmas"):
         load_settings("real", gamma_plausible_sigmas=-1.0)
+
+
+def test_one_course_widens_the_steady_wind_across_it_by_a_winds_prior():
+    """with_unswept_heading's cross_std: share cross_std^2 across the heading, nothing along it
+    or on gamma beyond the gamma term; beta's standard deviation grows with it."""
+    from airdata_estimator.air_data import with_unswept_heading
+    e = _estimate(10.0)
+    yaw = 0.7
+    sample = dataclasses.replace(_sample(10.0), euler=(0.0, ALPHA, yaw))
+    base = with_unswept_heading(e, sample, 1.0, 0.1, 0.6)
+    wide = with_unswept_heading(e, sample, 1.0, 0.1, 0.6, cross_std=5.0)
+    extra = wide.cov - base.cov
+    across, along = np.zeros(9), np.zeros(9)
+    across[3:5], along[3:5] = (-math.sin(yaw), math.cos(yaw)), (math.cos(yaw), math.sin(yaw))
+    assert across @ extra @ across == pytest.approx(0.6 * 25.0, rel=1e-12)
+    assert along @ extra @ along == pytest.approx(0.0, abs=1e-12) and extra[8, 8] == 0.0
+    s = load_settings("real")
+    assert s.wind_unswept_std == 5.0 and load_settings("default").wind_unswept_std == 0.0
+    assert output_uncertainty(wide, sample, s)["beta"] > 2 * output_uncertainty(base, sample, s)["beta"]
+    with pytest.raises(SettingsError, match="wind_unswept_std"):
+        load_settings("real", wind_unswept_std=-1.0)

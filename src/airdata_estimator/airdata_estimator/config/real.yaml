@@ -83,8 +83,15 @@ gamma_observable_heading: 3.1416
 # pitot reading at most 20 % low or high (gamma 0.75-1.25: the realistic-sensors issue's
 # "pitot installations read 10-20 % off"), set before any run (air_data.with_plausible_scale):
 # on one course gamma is where the steady wind's tight prior puts it (1.82 for 1.13 in a 10
-# m/s tailwind). Measured 2026-12-20 (docs/realistic-sensors-notes.md, "One course"):
+# m/s tailwind). Measured 2026-12-20 (docs/realistic-sensors-notes.md, "One course"): straight
+# flights after 100 s, airspeed 10.56 -> 2.75 and 9.92 -> 3.36 m/s (raw pitot 2.07, 2.10), the
+# rest unchanged; the first 100 s of paper flights 2.5-8.4 -> 1.4-3.6 m/s.
 gamma_plausible_sigmas: 2.5
+# ... and the steady wind across the course, which no row of eq. 24 sees on one course, is
+# known no better than a wind's prior, 5 m/s (the wind 0 +- 5 m/s of the notes' one-course
+# posterior; set before any run), by the same share (air_data.with_unswept_heading): beta's
+# and the total wind's standard deviations widen there, the estimate is unchanged.
+wind_unswept_std: 5.0
 x0: [0.0, 0.0, 0.0]
 p0: [0.0, 0.0, 0.0, 0.01, 0.0, 1.0]
 P0: [1.0e-5, 1.0e-5, 1.0e-5, 1.0e-2, 1.0e-2, 1.0e-5, 1.0e-5, 3.0e-3, 1.0e-2]   # eq. 55 with gamma free (sigma 0.1)
