@@ -35,8 +35,8 @@ with a standard deviation, a validity flag and the stall margin.
    (``with_plausible_scale``): on one course the data do not place gamma at all, the steady
    wind's tight prior (0.003 m/s in ``real``, against gamma's 0.1) does, and in a 10 m/s
    tailwind it put gamma at 1.82 (true 1.13) and the airspeed 10 m/s high. 2.5 sigma of 0.1:
-   a pitot reading up to 20 % low or high (gamma 0.83-1.25), as real installations do (the
-   realistic-sensors issue). The estimator, the pitot monitor and the lasting gust see the
+   gamma 0.75-1.25, which holds a pitot reading up to 20 % low or high (gamma 1.25, 0.83), as
+   real installations read (the realistic-sensors issue). The estimator, the pitot monitor and the lasting gust see the
    estimate as the estimator made it;
 4. the standard deviations are propagated to first order from the estimate's covariance of
    (x, p) and the sensor noise; the AHRS error is not in the estimation model, so its
@@ -247,9 +247,9 @@ def with_plausible_scale(e: Estimate, sample: Sample, s: Settings, share: float)
     (m the reading, t the heading's horizontal unit vector, theta the pitch) leave eq. 24's
     pitot row and u^b as they were, and K C_L0, K C_Lalpha times (V-bar_a / V-bar_a')^2 leave
     eq. 1's f_z (exactly where the air-relative velocity is level, as alpha then does not
-    change; to first order otherwise); the outputs
-    take the change of eq. 2-4 and 1 inverted at the moved parameters (to first order alpha_aero
-    stays, the airspeed moves by about m dg). The covariance is not moved."""
+    change; to first order otherwise); the outputs take the change of eq. 2-4 and 1 inverted
+    at the moved parameters (to first order alpha_aero stays, the airspeed moves by about
+    m dg). The covariance is not moved."""
     sigmas = s.gamma_plausible_sigmas
     if sigmas <= 0.0 or share <= 0.0 or not e.valid:
         return e
