@@ -207,35 +207,44 @@ def with_cross_check(e: Estimate, fit_wind_ne: np.ndarray | None, fit_error: flo
     return dataclasses.replace(e, cov=cov)
 
 
-def with_unswept_heading(e: Estimate, sample: Sample, prior: float, prior_std: float, share: float,
-                         cross_std: float = 0.0) -> Estimate:
+def course_ambiguity(e: Estimate, sample: Sample, s: Settings) -> np.ndarray:
+    """(2,) m/s: the change of the steady wind (north, east) per unit change of gamma that eq.
+    24's pitot row does not see on one course, -m x_h / |x_h|^2 (m the reading as the estimator
+    takes it, predicted where there is none or the monitor withholds it; x_h the horizontal
+    part of body x, t cos(theta), t the heading): u_r changes by x_b . (-dv_s) = m dgamma, as
+    gamma m does, and u^b = u_r + x_b . v_s not at all."""
+    ms, _ = model_sample(sample, s, e.x, e.p)
+    x_b = rotation_nb(*ms.euler)[0]
+    return -ms.pitot * x_b[0:2] / max(float(x_b[0:2] @ x_b[0:2]), 0.25)
+
+
+def with_unswept_heading(e: Estimate, sample: Sample, s: Settings, share: float) -> Estimate:
     """``e`` with gamma's variance about its prior added along the ambiguity of one course
     (Settings.gamma_observable_heading), times ``share`` (0..1: how far the heading is from
-    having swept that range). Eq. 24's pitot row holds u_r = gamma m (m the reading), and along
-    the heading psi a steady-wind change dv_s = -m t dgamma (t = (cos psi, sin psi), north and
-    east) leaves it, so nothing but the priors places the estimate along
-    a = (-m t, 1) on (v_s,n, v_s,e, gamma): the rank-one term share s^2 a a' widens the
-    airspeed, the steady and total wind along the course and gamma together, with their
-    correlation. s^2 = prior_std^2 + (gamma - prior)^2: gamma's prior variance, and as far as
-    the estimate has moved from its prior (``prior``), that distance too, since on one course
-    it moved there on the steady wind's tight prior, not on information (in a 10 m/s tailwind
-    gamma 1.82 of 1.13). The steady wind across the course (n = (-sin psi, cos psi)) is seen
-    by no row of eq. 24 on one course either (the pitot sees body x, f_z body z; the circles
-    that show it have not been flown), so it is known no better than a wind's prior:
-    ``cross_std`` (m/s, Settings.wind_unswept_std; 0: none) adds share cross_std^2 n n'
-    (before 2026-12-20 beta's 2-sigma band covered its error on 0.64-0.88 of the ticks of three
-    straight flights, its standard deviation holding only the steady wind's floor there)."""
+    having swept that range). Eq. 24's pitot row holds u_r = gamma m (m the reading), and the
+    steady-wind change :func:`course_ambiguity` per unit of gamma, about -m t along the heading
+    t, leaves it, so nothing but the priors places the estimate along a = (that, 1) on (v_s,n,
+    v_s,e, gamma): the rank-one term share s^2 a a' widens the airspeed, the steady and total
+    wind along the course and gamma together, with their correlation. s^2 = P0's gamma
+    variance + (gamma - p0's gamma)^2: gamma's prior variance, and as far as the estimate has
+    moved from its prior, that distance too, since on one course it moved there on the steady
+    wind's tight prior, not on information (in a 10 m/s tailwind gamma 1.82 of 1.13). The
+    steady wind across the course (n = (-sin psi, cos psi)) is seen by no row of eq. 24 on one
+    course either (the pitot sees body x, f_z body z; the circles that show it have not been
+    flown), so it is known no better than a wind's prior: Settings.wind_unswept_std (m/s; 0:
+    none) adds share wind_unswept_std^2 n n' (before 2026-12-20 beta's 2-sigma band covered its
+    error on 0.64-0.88 of the ticks of three straight flights, its standard deviation holding
+    only the steady wind's floor there). (Until 2026-12-20 the direction was -m t, without the
+    1 / cos(theta) and with the raw reading where the monitor withheld it.)"""
     if share <= 0.0 or not e.valid:
         return e
-    gamma = float(e.p[5])
-    m = sample.pitot if math.isfinite(sample.pitot) else e.airspeed / max(gamma, 1e-3)
-    yaw = sample.euler[2]
     a = np.zeros(NX + NP)
-    a[NX + 0], a[NX + 1], a[NX + 5] = -m * math.cos(yaw), -m * math.sin(yaw), 1.0
+    a[NX + 0:NX + 2], a[NX + 5] = course_ambiguity(e, sample, s), 1.0
+    yaw = sample.euler[2]
     n = np.zeros(NX + NP)
     n[NX + 0], n[NX + 1] = -math.sin(yaw), math.cos(yaw)
-    var = prior_std ** 2 + (gamma - prior) ** 2
-    extra = var * np.outer(a, a) + cross_std ** 2 * np.outer(n, n)
+    var = s.P0[NX + 5] + (float(e.p[5]) - s.p0[5]) ** 2
+    extra = var * np.outer(a, a) + s.wind_unswept_std ** 2 * np.outer(n, n)
     return dataclasses.replace(e, cov=np.array(e.cov, float) + share * extra)
 
 
@@ -243,9 +252,8 @@ def with_plausible_scale(e: Estimate, sample: Sample, s: Settings, share: float)
     """``e`` moved along one course's ambiguity (``with_unswept_heading``) by ``share`` (0..1) of
     the way to gamma within ``s.gamma_plausible_sigmas`` prior standard deviations (P0) of its
     prior (p0) (module docstring, 3b; 0: off, or gamma already there: ``e`` itself). The move
-    keeps what the measurements see: gamma by dg and the steady wind by -m t dg / cos(theta)
-    (m the reading, t the heading's horizontal unit vector, theta the pitch) leave eq. 24's
-    pitot row and u^b as they were, and K C_L0, K C_Lalpha times (V-bar_a / V-bar_a')^2 leave
+    keeps what the measurements see: gamma by dg and the steady wind by
+    :func:`course_ambiguity` dg leave eq. 24's pitot row and u^b as they were, and K C_L0, K C_Lalpha times (V-bar_a / V-bar_a')^2 leave
     eq. 1's f_z (exactly where the air-relative velocity is level, as alpha then does not
     change; to first order otherwise); the outputs take the change of eq. 2-4 and 1 inverted
     at the moved parameters (to first order alpha_aero stays, the airspeed moves by about
@@ -258,11 +266,10 @@ def with_plausible_scale(e: Estimate, sample: Sample, s: Settings, share: float)
     dg = share * (min(max(gamma, prior - sigmas * prior_std), prior + sigmas * prior_std) - gamma)
     if dg == 0.0:
         return e
-    ms, _ = model_sample(sample, s, e.x, e.p)  # as the estimator takes it (a missing reading predicted)
-    x_b = rotation_nb(*ms.euler)[0]  # body x in NED: its horizontal part, t cos(theta), takes the wind
     p = np.array(e.p, float)
-    p[0:2] -= ms.pitot * dg * x_b[0:2] / max(float(x_b[0:2] @ x_b[0:2]), 0.25)
+    p[0:2] += course_ambiguity(e, sample, s) * dg
     p[5] += dg
+    ms, _ = model_sample(sample, s, e.x, e.p)  # as the estimator takes it (a missing reading predicted)
     u = input_vector(ms)
     p[3:5] *= (float(evaluate("vbar", u, e.p)[0]) / max(float(evaluate("vbar", u, p)[0]), 1.0)) ** 2
     d = evaluate("outputs", e.x, u, p, ms.fz) - evaluate("outputs", e.x, u, e.p, ms.fz)
@@ -537,8 +544,7 @@ class AirDataEstimator:
             self.gust_mean.update(gust_offsets(e, sample, s))
         if s.gamma_observable_heading > 0.0:  # one course: gamma known no better than its prior
             unswept = max(0.0, 1.0 - self.heading_swept(sample.euler[2]) / s.gamma_observable_heading)
-            e = with_unswept_heading(with_plausible_scale(e, core_sample, s, unswept), sample, s.p0[5],
-                                     math.sqrt(s.P0[NX + 5]), unswept, s.wind_unswept_std)
+            e = with_unswept_heading(with_plausible_scale(e, core_sample, s, unswept), core_sample, s, unswept)
         # the pitot monitor's lift_suspect, from the next tick: the steady wind off the circle
         # fit (the lift line was learnt on a wrong airspeed; NaN without a fit: no; on beyond
         # cross_check_suspect_factor times the fit's error, off within it), or, within

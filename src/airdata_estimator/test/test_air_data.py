@@ -9,7 +9,7 @@ from airdata_estimator.air_data import (AirDataEstimator, off_fit, output_uncert
                                        wind_covariance, with_plausible_scale)
 from airdata_estimator import pitot_monitor
 from airdata_estimator.pitot_monitor import Hold, PitotMonitor, body_z_acceleration, kinematic_misfit
-from airdata_estimator.samples import Estimate, Sample, SolverInfo, rotation_nb, slow_std
+from airdata_estimator.samples import Estimate, Sample, SolverInfo, predicted_pitot, rotation_nb, slow_std
 from airdata_estimator.settings import SettingsError, load_settings
 
 K0, KA, GAMMA, ALPHA = 0.0118, 0.549, 1.1, 0.03
@@ -700,29 +700,35 @@ def test_the_lift_line_is_suspect_from_the_factor_on_until_within_the_fit_error(
 
 @pytest.mark.parametrize("yaw", [0.0, 0.7, -2.5])
 def test_one_course_widens_gamma_and_the_wind_along_it_but_not_what_the_pitot_row_holds(yaw):
-    """with_unswept_heading: gamma's variance grows by share (prior_std^2 + (gamma - prior)^2),
-    the steady wind's along the heading by m^2 times that, across it not at all, and the
-    combination the pitot row fixes (gamma m + t . v_s, t the heading) not at all; share 0 or
-    an invalid estimate: unchanged."""
+    """with_unswept_heading: gamma's variance grows by share (P0's + (gamma - p0's)^2), the
+    steady wind's along the heading by (m / cos(theta))^2 times that, across it by share
+    wind_unswept_std^2 only, and the combination the pitot row fixes (gamma m + x_b . v_s) not
+    at all; share 0 or an invalid estimate: unchanged."""
     from airdata_estimator.air_data import with_unswept_heading
     e = _estimate(10.0)
     sample = dataclasses.replace(_sample(10.0), euler=(0.0, ALPHA, yaw))
-    m, share, prior, prior_std = sample.pitot, 0.6, 1.0, 0.1
-    wide = with_unswept_heading(e, sample, prior, prior_std, share)
-    extra = wide.cov - e.cov
-    var = share * (prior_std ** 2 + (GAMMA - prior) ** 2)
-    t = np.array([math.cos(yaw), math.sin(yaw)])
-    along, across = np.zeros(9), np.zeros(9)
-    along[3:5], across[3:5] = t, (-t[1], t[0])
-    held = np.zeros(9)
-    held[3:5], held[8] = t, m
-    assert extra[8, 8] == pytest.approx(var, rel=1e-12)
-    assert along @ extra @ along == pytest.approx(m ** 2 * var, rel=1e-12)
-    assert across @ extra @ across == pytest.approx(0.0, abs=1e-12)
-    assert held @ extra @ held == pytest.approx(0.0, abs=1e-9)
-    assert np.array_equal(with_unswept_heading(e, sample, prior, prior_std, 0.0).cov, e.cov)
+    m, share = sample.pitot, 0.6
+    for cross in (0.0, 5.0):
+        s = load_settings("real", wind_unswept_std=cross)
+        wide = with_unswept_heading(e, sample, s, share)
+        extra = wide.cov - e.cov
+        var = share * (s.P0[8] + (GAMMA - s.p0[5]) ** 2)
+        t = np.array([math.cos(yaw), math.sin(yaw)])
+        along, across = np.zeros(9), np.zeros(9)
+        along[3:5], across[3:5] = t, (-t[1], t[0])
+        held = np.zeros(9)
+        held[3:5], held[8] = t * math.cos(ALPHA), m  # x_b's north and east, and gamma's m
+        assert extra[8, 8] == pytest.approx(var, rel=1e-12)
+        assert along @ extra @ along == pytest.approx((m / math.cos(ALPHA)) ** 2 * var, rel=1e-9)
+        assert across @ extra @ across == pytest.approx(share * cross ** 2, abs=1e-9)
+        assert held @ extra @ held == pytest.approx(0.0, abs=1e-9)
+        assert np.array_equal(with_unswept_heading(e, sample, s, 0.0).cov, e.cov)
     invalid = _estimate(10.0, valid=False)
-    assert np.array_equal(with_unswept_heading(invalid, sample, prior, prior_std, share).cov, invalid.cov)
+    assert np.array_equal(with_unswept_heading(invalid, sample, s, share).cov, invalid.cov)
+    # no reading (withheld or missing): the reading the estimate predicts, gamma m = u_r
+    no_reading = dataclasses.replace(sample, pitot=math.nan)
+    assert with_unswept_heading(e, no_reading, s, share).cov == pytest.approx(
+        with_unswept_heading(e, dataclasses.replace(sample, pitot=predicted_pitot(sample, e.x, e.p)), s, share).cov)
 
 
 def test_the_heading_range_is_swept_since_the_start_across_the_wrap():
@@ -832,22 +838,15 @@ def test_on_one_course_a_gamma_out_of_its_prior_is_moved_along_the_ambiguity_the
         load_settings("real", gamma_plausible_sigmas=-1.0)
 
 
-def test_one_course_widens_the_steady_wind_across_it_by_a_winds_prior():
-    """with_unswept_heading's cross_std: share cross_std^2 across the heading, nothing along it
-    or on gamma beyond the gamma term; beta's standard deviation grows with it."""
+def test_one_course_widens_beta_by_the_crosswinds_prior():
+    """wind_unswept_std reaches beta's standard deviation; 0 in the presets that do not set it."""
     from airdata_estimator.air_data import with_unswept_heading
     e = _estimate(10.0)
-    yaw = 0.7
-    sample = dataclasses.replace(_sample(10.0), euler=(0.0, ALPHA, yaw))
-    base = with_unswept_heading(e, sample, 1.0, 0.1, 0.6)
-    wide = with_unswept_heading(e, sample, 1.0, 0.1, 0.6, cross_std=5.0)
-    extra = wide.cov - base.cov
-    across, along = np.zeros(9), np.zeros(9)
-    across[3:5], along[3:5] = (-math.sin(yaw), math.cos(yaw)), (math.cos(yaw), math.sin(yaw))
-    assert across @ extra @ across == pytest.approx(0.6 * 25.0, rel=1e-12)
-    assert along @ extra @ along == pytest.approx(0.0, abs=1e-12) and extra[8, 8] == 0.0
+    sample = dataclasses.replace(_sample(10.0), euler=(0.0, ALPHA, 0.0))
     s = load_settings("real")
     assert s.wind_unswept_std == 5.0 and load_settings("default").wind_unswept_std == 0.0
+    base = with_unswept_heading(e, sample, load_settings("real", wind_unswept_std=0.0), 0.6)
+    wide = with_unswept_heading(e, sample, s, 0.6)
     assert output_uncertainty(wide, sample, s)["beta"] > 2 * output_uncertainty(base, sample, s)["beta"]
     with pytest.raises(SettingsError, match="wind_unswept_std"):
         load_settings("real", wind_unswept_std=-1.0)
