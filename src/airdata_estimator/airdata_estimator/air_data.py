@@ -180,16 +180,22 @@ def wind_covariance(cov: np.ndarray) -> np.ndarray:
     return A @ cov @ A.T
 
 
-def with_steady_wind_floor(e: Estimate, floor: float) -> Estimate:
+def with_steady_wind_floor(e: Estimate, floor: float, gamma_floor: float = 0.0) -> Estimate:
     """``e`` with floor^2 (m/s)^2 added to the steady wind's north and east variances
-    (``Settings.wind_s_std_floor``): the covariance as published. The outputs'
-    (output_uncertainty) take the estimator's own covariance and add the floor across the
-    flight path only: along it the same error is the pitot scale's (gamma_std_floor)."""
-    if floor <= 0.0:
+    (``Settings.wind_s_std_floor``) and (gamma gamma_floor)^2 to gamma's
+    (``Settings.gamma_std_floor``, relative): the covariance as published. The outputs'
+    (output_uncertainty) take the estimator's own covariance and add the floors where they act:
+    the wind's across the flight path only (along it the same error is the pitot scale's), the
+    pitot scale's on the airspeed. (Until 2026-12-20 gamma was published with the estimator's
+    variance alone: a median 0.22 % against errors of 0.8 % median and 3.5 % at the 90th
+    percentile from the effective scale, on 177 replayed flights, so its 2-sigma band held it
+    on 35 % of the ticks after 200 s; with the floor 93 %.)"""
+    if floor <= 0.0 and gamma_floor <= 0.0:
         return e
     cov = np.array(e.cov, float)
     cov[3, 3] += floor ** 2
     cov[4, 4] += floor ** 2
+    cov[NX + 5, NX + 5] += (float(e.p[5]) * gamma_floor) ** 2
     return dataclasses.replace(e, cov=cov)
 
 
@@ -560,7 +566,7 @@ class AirDataEstimator:
         # moving the estimator, at least the fit's error (the estimate is then the fit's)
         pulled_lately = sample.t - self.last_pull_t <= s.cross_check_span
         floor = max(s.wind_s_std_floor, s.cross_check_fit_error) if pulled_lately else s.wind_s_std_floor
-        e = with_steady_wind_floor(e, floor)
+        e = with_steady_wind_floor(e, floor, s.gamma_std_floor)
         alpha_s, alpha_s_std = stall_alpha_estimate(e.alpha_aero, sd["alpha_aero"], e.alpha_wind, sd["alpha_wind"])
         margin = alpha_s - s.stall_alpha
         return AirData(

@@ -21,7 +21,9 @@ Where the fault's start is known (``fault_at``: the simulator's ``--fault KIND@T
 then on are not false (a blocked pitot can be found before its reading is 1 m/s off, which
 may take minutes), the detection is the first alarm from then (its delay after the fault
 became visible negative when it came first), and the airspeed RMSE counts from the start.
-With the estimate's stall angle (the estimator's ``stall_alpha``; ``evaluate --stall-alpha``,
+gamma's 2-sigma coverage (``coverage["gamma"]``) is against the effective scale u_r over the
+healthy reading (``gamma_effective_truth``, its median after ``skip``), on the ticks whose
+reading was healthy and used. With the estimate's stall angle (the estimator's ``stall_alpha``; ``evaluate --stall-alpha``,
 default the settings' default), the stall margin is scored as the alpha it holds, margin +
 stall angle, against the true alpha (``stall_margin_deg``, beside the alpha baseline, with its
 coverage), and the share of ticks with ``stall_warning`` is given beside the largest true
@@ -196,7 +198,13 @@ def evaluate(est: dict[str, np.ndarray], truth: dict[str, np.ndarray], skip_s: f
         ur = tr["true_airspeed"] * np.cos(tr["true_alpha"]) * np.cos(tr["true_beta"])
         healthy = keep & (np.abs(tr["pitot"] - tr["true_pitot"]) < VISIBLE_MPS)
         if healthy.any():
-            coefficients["gamma_effective_truth"] = float(np.median(ur[healthy] / tr["true_pitot"][healthy]))
+            g_eff = float(np.median(ur[healthy] / tr["true_pitot"][healthy]))
+            coefficients["gamma_effective_truth"] = g_eff
+            # gamma's band against that, on the ticks the estimate used a healthy reading
+            used = healthy & (est["pitot_fault"] < 0.5) if "pitot_fault" in est else healthy
+            ok = used & np.isfinite(est["gamma_std"])
+            if ok.any():
+                coverage["gamma"] = float(np.mean(np.abs(est["gamma"][ok] - g_eff) <= 2.0 * est["gamma_std"][ok]))
     scored = "pitot_fault" in est and "true_pitot" in tr
     pitot_fault = _pitot_fault_scores(t, est, tr, err, fault_at) if scored else {}
     # wind error in body axes (Fig. 7)

@@ -117,7 +117,8 @@ class Settings:
     # see (air_data.py): gamma trades with a pitot offset and with the mean body-x gust, which
     # the model does not have, so gamma's arrival variance (about 0.25 % on realistic flights)
     # falls far below its actual error (0.1-2.5 %). Added to the airspeed's (and so alpha_aero's)
-    # standard deviation as Va * gamma_std_floor. 0: off.
+    # standard deviation as Va * gamma_std_floor, and to gamma's as published (the estimate
+    # CSV's gamma_std, AeroCoefficients.gamma_variance) as gamma * gamma_std_floor. 0: off.
     gamma_std_floor: float = 0.0
     # Standard deviation of alpha_aero that the covariance cannot see, rad (air_data.py): the
     # lift line's offset from the K*C_L0 / mean vertical gust trade (eq. 1 with f_z alone does

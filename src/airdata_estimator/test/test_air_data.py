@@ -524,6 +524,20 @@ def test_the_steady_wind_floor_widens_the_steady_wind_and_what_crosses_the_fligh
     assert load_settings("default").wind_s_std_floor == 0.0
 
 
+def test_the_pitot_scale_floor_widens_gamma_as_published_and_nothing_else_there():
+    """gamma_std_floor: (gamma floor)^2 on the published gamma's variance (the CSV's gamma_std,
+    AeroCoefficients.gamma_variance), the rest of the published covariance and the estimate as
+    without it."""
+    sample = _sample(0.0)
+    plain = AirDataEstimator("mhe", load_settings("default")).step(sample).estimate
+    floored = AirDataEstimator("mhe", load_settings("default", gamma_std_floor=0.015)).step(sample).estimate
+    np.testing.assert_array_equal(floored.p, plain.p)
+    assert floored.p_std[5] ** 2 - plain.p_std[5] ** 2 == pytest.approx((plain.p[5] * 0.015) ** 2, rel=1e-9)
+    keep = np.ones(9, bool)
+    keep[8] = False
+    np.testing.assert_array_equal(floored.cov[keep][:, keep], plain.cov[keep][:, keep])
+
+
 def test_the_unobserved_lateral_gust_bounds_beta_from_below():
     """However confident the arrival covariance, beta's standard deviation is at least the
     Dryden sigma_v (at h, W6 from the steady wind) over the airspeed."""

@@ -163,3 +163,21 @@ def test_the_stall_margin_is_scored_as_its_alpha_with_the_warnings_beside_the_tr
     assert "stall warning on 25.0 % of the ticks; true alpha at most 2.9 deg" in format_table(ev)
     assert ev.as_json()["stall"] == ev.stall
     assert "stall_margin_deg" not in evaluate(est, truth).rmse  # without the stall angle: not scored
+
+
+def test_gamma_is_covered_against_the_effective_scale_on_the_healthy_used_ticks():
+    """coverage["gamma"]: |gamma - median(u_r / true_pitot)| <= 2 gamma_std, on the ticks after
+    skip whose reading is healthy and not flagged faulty."""
+    est, truth = _series()
+    n = est["t"].size
+    truth["true_pitot"] = truth["pitot"] = np.full(n, 18.0 * np.cos(0.05) / 1.1)  # effective scale 1.1, healthy
+    est["gamma"] = np.full(n, 1.12)
+    est["gamma_std"] = np.where(np.arange(n) % 2 == 0, 0.011, 0.009)  # 0.02 within 2 x 0.011, not 2 x 0.009
+    est["pitot_fault"] = np.zeros(n)
+    ev = evaluate(est, truth, skip_s=100.0)
+    assert ev.coefficients["gamma_effective_truth"] == pytest.approx(1.1)
+    assert ev.coverage["gamma"] == pytest.approx(0.5, abs=0.01)
+    est["pitot_fault"] = (np.arange(n) % 2 == 1).astype(float)  # the narrow ticks withheld
+    assert evaluate(est, truth, skip_s=100.0).coverage["gamma"] == 1.0
+    del truth["true_pitot"]
+    assert "gamma" not in evaluate(est, truth).coverage
