@@ -36,8 +36,8 @@ with a standard deviation, a validity flag and the stall margin.
    wind's tight prior (0.003 m/s in ``real``, against gamma's 0.1) does, and in a 10 m/s
    tailwind it put gamma at 1.82 (true 1.13) and the airspeed 10 m/s high. 2.5 sigma of 0.1:
    gamma 0.75-1.25, which holds a pitot reading up to 20 % low or high (gamma 1.25, 0.83), as
-   real installations read (the realistic-sensors issue). The estimator, the pitot monitor and the lasting gust see the
-   estimate as the estimator made it;
+   real installations read (the realistic-sensors issue). The estimator, the pitot monitor and
+   the lasting gust see the estimate as the estimator made it;
 4. the standard deviations are propagated to first order from the estimate's covariance of
    (x, p) and the sensor noise; the AHRS error is not in the estimation model, so its
    standard deviation (``Settings.attitude_std``) is added where it acts:
@@ -213,13 +213,13 @@ def with_cross_check(e: Estimate, fit_wind_ne: np.ndarray | None, fit_error: flo
     return dataclasses.replace(e, cov=cov)
 
 
-def course_ambiguity(e: Estimate, sample: Sample, s: Settings) -> np.ndarray:
+def course_ambiguity(ms: Sample) -> np.ndarray:
     """(2,) m/s: the change of the steady wind (north, east) per unit change of gamma that eq.
-    24's pitot row does not see on one course, -m x_h / |x_h|^2 (m the reading as the estimator
-    takes it, predicted where there is none or the monitor withholds it; x_h the horizontal
-    part of body x, t cos(theta), t the heading): u_r changes by x_b . (-dv_s) = m dgamma, as
-    gamma m does, and u^b = u_r + x_b . v_s not at all."""
-    ms, _ = model_sample(sample, s, e.x, e.p)
+    24's pitot row does not see on one course, -m x_h / |x_h|^2, at ``ms``, the sample as the
+    estimator takes it (``samples.model_sample``: m the reading, predicted where there is none
+    or the monitor withholds it; x_h the horizontal part of body x, t cos(theta), t the
+    heading): u_r changes by x_b . (-dv_s) = m dgamma, as gamma m does, and u^b = u_r + x_b . v_s
+    not at all."""
     x_b = rotation_nb(*ms.euler)[0]
     return -ms.pitot * x_b[0:2] / max(float(x_b[0:2] @ x_b[0:2]), 0.25)
 
@@ -245,7 +245,7 @@ def with_unswept_heading(e: Estimate, sample: Sample, s: Settings, share: float)
     if share <= 0.0 or not e.valid:
         return e
     a = np.zeros(NX + NP)
-    a[NX + 0:NX + 2], a[NX + 5] = course_ambiguity(e, sample, s), 1.0
+    a[NX + 0:NX + 2], a[NX + 5] = course_ambiguity(model_sample(sample, s, e.x, e.p)[0]), 1.0
     yaw = sample.euler[2]
     n = np.zeros(NX + NP)
     n[NX + 0], n[NX + 1] = -math.sin(yaw), math.cos(yaw)
@@ -259,9 +259,9 @@ def with_plausible_scale(e: Estimate, sample: Sample, s: Settings, share: float)
     the way to gamma within ``s.gamma_plausible_sigmas`` prior standard deviations (P0) of its
     prior (p0) (module docstring, 3b; 0: off, or gamma already there: ``e`` itself). The move
     keeps what the measurements see: gamma by dg and the steady wind by
-    :func:`course_ambiguity` dg leave eq. 24's pitot row and u^b as they were, and K C_L0, K C_Lalpha times (V-bar_a / V-bar_a')^2 leave
-    eq. 1's f_z (exactly where the air-relative velocity is level, as alpha then does not
-    change; to first order otherwise); the outputs take the change of eq. 2-4 and 1 inverted
+    :func:`course_ambiguity` dg leave eq. 24's pitot row and u^b as they were, and K C_L0,
+    K C_Lalpha times (V-bar_a / V-bar_a')^2 leave eq. 1's f_z (exactly where the air-relative
+    velocity is level, as alpha then does not change; to first order otherwise); the outputs take the change of eq. 2-4 and 1 inverted
     at the moved parameters (to first order alpha_aero stays, the airspeed moves by about
     m dg). The covariance is not moved."""
     sigmas = s.gamma_plausible_sigmas
@@ -272,10 +272,10 @@ def with_plausible_scale(e: Estimate, sample: Sample, s: Settings, share: float)
     dg = share * (min(max(gamma, prior - sigmas * prior_std), prior + sigmas * prior_std) - gamma)
     if dg == 0.0:
         return e
-    p = np.array(e.p, float)
-    p[0:2] += course_ambiguity(e, sample, s) * dg
-    p[5] += dg
     ms, _ = model_sample(sample, s, e.x, e.p)  # as the estimator takes it (a missing reading predicted)
+    p = np.array(e.p, float)
+    p[0:2] += course_ambiguity(ms) * dg
+    p[5] += dg
     u = input_vector(ms)
     p[3:5] *= (float(evaluate("vbar", u, e.p)[0]) / max(float(evaluate("vbar", u, p)[0]), 1.0)) ** 2
     d = evaluate("outputs", e.x, u, p, ms.fz) - evaluate("outputs", e.x, u, e.p, ms.fz)
