@@ -733,8 +733,8 @@ def test_one_course_widens_gamma_and_the_wind_along_it_but_not_what_the_pitot_ro
         held = np.zeros(9)
         held[3:5], held[8] = t * math.cos(ALPHA), m  # x_b's north and east, and gamma's m
         assert extra[8, 8] == pytest.approx(var, rel=1e-12)
-        assert along @ extra @ along == pytest.approx((m / math.cos(ALPHA)) ** 2 * var, rel=1e-9)
-        assert across @ extra @ across == pytest.approx(share * cross ** 2, abs=1e-9)
+        assert along @ extra @ along == pytest.approx((m / math.cos(ALPHA)) ** 2 * var, rel=1e-12)
+        assert across @ extra @ across == pytest.approx(share * cross ** 2, rel=1e-12, abs=1e-12)
         assert held @ extra @ held == pytest.approx(0.0, abs=1e-9)
         assert np.array_equal(with_unswept_heading(e, sample, s, 0.0).cov, e.cov)
     invalid = _estimate(10.0, valid=False)
