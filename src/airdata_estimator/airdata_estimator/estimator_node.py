@@ -585,7 +585,7 @@ class EstimatorNode(Node):
         node's executor thread, which takes the input messages (six topics with /clock) and runs
         the timers, used 70-100 % of a core at 100 Hz of inputs (the simulator at 10x real time
         on 2 cores) and starved the worker; with the events executor 50-70 %. Skipped ticks in
-        four alternating 120 s runs: 13, 23, 0, 8 against 20, 7, 34, 20 (README "Speed")."""
+        four alternating 120 s runs: 13, 23, 0, 8 against 20, 7, 34, 20 (docs/bench-history.md)."""
         if self.executor_kind == "events":
             executor = EventsExecutor()
             self._wake = lambda: executor.create_task(self._on_input)
