@@ -28,6 +28,11 @@ default the settings' default), the stall margin is scored as the alpha it holds
 stall angle, against the true alpha (``stall_margin_deg``, beside the alpha baseline, with its
 coverage), and the share of ticks with ``stall_warning`` is given beside the largest true
 alpha (``stall``).
+The lift coefficients' bands (``coverage["kcl0"]``, ``coverage["kclalpha"]``) are against the lift
+line of eq. 1 that best fits the flight's own f_z at its true airspeed and alpha after ``skip``
+(``lift_line_fit``, ``kcl0_fit_truth``, ``kclalpha_fit_truth``): the airframe's coefficients are not
+what eq. 1 can hold (its pitch-rate and elevator lift and the drag along body z are folded into
+the line a flight shows), so the fit is the truth within the model.
 """
 from __future__ import annotations
 
@@ -75,7 +80,19 @@ def read_truth(path) -> dict[str, np.ndarray]:
         raise FlightLogError(f"{exc} (--truth needs a simulated flight log with its true_* columns)") from None
     cols.update(_optional_columns(path, ("true_wind_s_n", "true_wind_s_e", "true_wind_s_d")))
     cols.update(_optional_columns(path, ("true_pitot",)))
+    cols.update(_optional_columns(path, ("fz",)))
     return cols
+
+
+def lift_line_fit(fz: np.ndarray, airspeed: np.ndarray, alpha: np.ndarray) -> tuple[float, float]:
+    """(K*C_L0, K*C_Lalpha), 1/m and 1/(m rad): the least-squares fit of eq. 1, f_z = -K V^2
+    (C_L0 + C_Lalpha alpha), to f_z (m/s^2) at the airspeed V (m/s) and alpha (rad), arrays of one
+    shape (non-finite entries left out); the residual is f_z's, as in the estimator's eq. 24."""
+    ok = np.isfinite(fz) & np.isfinite(airspeed) & np.isfinite(alpha)
+    v2 = airspeed[ok] ** 2
+    design = np.column_stack([v2, v2 * alpha[ok]])
+    (kcl0, kclalpha), *_ = np.linalg.lstsq(design, -fz[ok], rcond=None)
+    return float(kcl0), float(kclalpha)
 
 
 def _rmse(err: np.ndarray) -> float:
@@ -205,6 +222,14 @@ def evaluate(est: dict[str, np.ndarray], truth: dict[str, np.ndarray], skip_s: f
             ok = used & np.isfinite(est["gamma_std"])
             if ok.any():
                 coverage["gamma"] = float(np.mean(np.abs(est["gamma"][ok] - g_eff) <= 2.0 * est["gamma_std"][ok]))
+    if "fz" in tr and keep.sum() >= 2:  # the lift line against the one the flight shows (module docstring)
+        fit = lift_line_fit(tr["fz"][keep], tr["true_airspeed"][keep], tr["true_alpha"][keep])
+        for name, value in zip(("kcl0", "kclalpha"), fit):
+            coefficients[f"{name}_fit_truth"] = value
+            e, sd = est[name][keep] - value, est[f"{name}_std"][keep]
+            ok = np.isfinite(e) & np.isfinite(sd)
+            if ok.any():
+                coverage[name] = float(np.mean(np.abs(e[ok]) <= 2.0 * sd[ok]))
     scored = "pitot_fault" in est and "true_pitot" in tr
     pitot_fault = _pitot_fault_scores(t, est, tr, err, fault_at) if scored else {}
     # wind error in body axes (Fig. 7)
@@ -292,9 +317,14 @@ def format_table(ev: Evaluation, label: str = "estimate") -> str:
                          f"{f['rmse_from_s']:.1f} s {rmse:.3f} m/s (raw pitot "
                          f"{f['airspeed_rmse_raw_pitot_during_fault_mps']:.3f}); {f['false_alarms']} false alarm(s) before")
     c = ev.coefficients
-    if "kclalpha_reference" in c:
-        lines.append(f"K*C_L0 final {c['kcl0_final']:.5f} (airframe {c['kcl0_reference']:.5f}); "
-                     f"K*C_Lalpha final {c['kclalpha_final']:.4f} (airframe {c['kclalpha_reference']:.4f}); "
+    if "kclalpha_reference" in c or "kclalpha_fit_truth" in c:
+        def truth(name, digits):
+            said = [f"airframe {c[name + '_reference']:.{digits}f}"] if name + "_reference" in c else []
+            if name + "_fit_truth" in c:
+                said.append(f"eq. 1 fitted to the true airspeed and alpha {c[name + '_fit_truth']:.{digits}f}")
+            return "; ".join(said)
+        lines.append(f"K*C_L0 final {c['kcl0_final']:.5f} ({truth('kcl0', 5)}); "
+                     f"K*C_Lalpha final {c['kclalpha_final']:.4f} ({truth('kclalpha', 4)}); "
                      f"gamma final {c['gamma_final']:.4f}"
                      + (f" (effective truth u_r / healthy reading {c['gamma_effective_truth']:.4f})"
                         if "gamma_effective_truth" in c else ""))

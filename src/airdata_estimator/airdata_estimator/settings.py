@@ -123,8 +123,16 @@ class Settings:
     # Standard deviation of alpha_aero that the covariance cannot see, rad (air_data.py): the
     # lift line's offset from the K*C_L0 / mean vertical gust trade (eq. 1 with f_z alone does
     # not separate them), which stays for a whole flight and differs from flight to flight.
-    # Added in quadrature to alpha_aero's standard deviation (and the stall margin's). 0: off.
+    # Added in quadrature to alpha_aero's standard deviation (and the stall margin's), and, as
+    # K*C_Lalpha times it (an alpha offset is a K*C_L0 offset), to K*C_L0's as published
+    # (air_data.with_lift_line_floor). 0: off.
     alpha_aero_std_floor: float = 0.0
+    # Relative standard deviation of K*C_Lalpha that the arrival covariance cannot see: its
+    # per-flight error from the lift line the flight's own f_z shows (evaluation.lift_line_fit),
+    # 8-25 % RMS on realistic 6 m/s flights, against the covariance's 2 %. Added to K*C_Lalpha's
+    # variance as published (the estimate CSV's kclalpha_std, AeroCoefficients) as
+    # (K*C_Lalpha kclalpha_std_floor)^2; the estimate and the outputs unchanged. 0: off.
+    kclalpha_std_floor: float = 0.0
     # Lasting gust (gust_mean.py), s: each output's standard deviation takes in quadrature the
     # mean over this time of what it owes to the estimated gust (the output minus the same with
     # the steady wind alone): a lasting gust, which the turbulence model does not have, is what
@@ -317,6 +325,8 @@ class Settings:
                 raise SettingsError(f"'{name}' must be positive")
         if not 0.0 <= self.gamma_std_floor < 0.5:
             raise SettingsError("'gamma_std_floor' must be in [0, 0.5)")
+        if not 0.0 <= self.kclalpha_std_floor < 1.0:
+            raise SettingsError("'kclalpha_std_floor' must be in [0, 1)")
         if not 0.0 <= self.alpha_aero_std_floor < 0.2:
             raise SettingsError("'alpha_aero_std_floor' must be in [0, 0.2) rad")
         if not (0.0 <= self.cross_check_span <= 3600.0 and self.cross_check_fit_error >= 0.0):

@@ -538,6 +538,33 @@ def test_the_pitot_scale_floor_widens_gamma_as_published_and_nothing_else_there(
     np.testing.assert_array_equal(floored.cov[keep][:, keep], plain.cov[keep][:, keep])
 
 
+def test_the_lift_line_floors_widen_the_lift_coefficients_as_published_and_nothing_else():
+    """with_lift_line_floor: (K*C_Lalpha alpha_offset)^2 on K*C_L0's variance (an alpha offset at a
+    given f_z is a K*C_L0 offset), (K*C_Lalpha slope_floor)^2 on K*C_Lalpha's; the estimate and the
+    rest of the covariance unchanged; in the estimator, alpha_offset is alpha_aero_std_floor with
+    the lasting gust's offset (none yet on the first tick), slope_floor kclalpha_std_floor."""
+    from airdata_estimator.air_data import with_lift_line_floor
+    e = _estimate(0.0)
+    wide = with_lift_line_floor(e, 0.01, 0.15)
+    np.testing.assert_array_equal(wide.p, e.p)
+    assert wide.p_std[3] ** 2 - e.p_std[3] ** 2 == pytest.approx((KA * 0.01) ** 2, rel=1e-9)
+    assert wide.p_std[4] ** 2 - e.p_std[4] ** 2 == pytest.approx((KA * 0.15) ** 2, rel=1e-9)
+    keep = np.ones(9, bool)
+    keep[[6, 7]] = False
+    np.testing.assert_array_equal(wide.cov[keep][:, keep], e.cov[keep][:, keep])
+    assert with_lift_line_floor(e, 0.0, 0.0) is e
+    sample = _sample(0.0)
+    plain = AirDataEstimator("mhe", load_settings("default")).step(sample).estimate
+    floored = AirDataEstimator("mhe", load_settings("default", alpha_aero_std_floor=0.0075,
+                                                    kclalpha_std_floor=0.15)).step(sample).estimate
+    np.testing.assert_array_equal(floored.p, plain.p)
+    assert floored.p_std[3] ** 2 - plain.p_std[3] ** 2 == pytest.approx((plain.p[4] * 0.0075) ** 2, rel=1e-9)
+    assert floored.p_std[4] ** 2 - plain.p_std[4] ** 2 == pytest.approx((plain.p[4] * 0.15) ** 2, rel=1e-9)
+    assert load_settings("real").kclalpha_std_floor == 0.15 and load_settings("default").kclalpha_std_floor == 0.0
+    with pytest.raises(SettingsError, match="kclalpha_std_floor"):
+        load_settings("default", kclalpha_std_floor=-0.1)
+
+
 def test_the_unobserved_lateral_gust_bounds_beta_from_below():
     """However confident the arrival covariance, beta's standard deviation is at least the
     Dryden sigma_v (at h, W6 from the steady wind) over the airspeed."""

@@ -181,3 +181,37 @@ def test_gamma_is_covered_against_the_effective_scale_on_the_healthy_used_ticks(
     assert evaluate(est, truth, skip_s=100.0).coverage["gamma"] == 1.0
     del truth["true_pitot"]
     assert "gamma" not in evaluate(est, truth).coverage
+
+
+def test_the_lift_line_fit_recovers_eq_1_and_scores_the_coefficients_bands():
+    """lift_line_fit is the least squares of eq. 1 in f_z: exact on noise-free f_z, and with
+    white f_z noise within its analytic standard error; coverage["kcl0"], ["kclalpha"] are the
+    shares of ticks after skip whose estimate is within 2 std of the fit."""
+    from airdata_estimator.evaluation import lift_line_fit
+    rng = np.random.default_rng(11)
+    n = 4000
+    v = 18.0 + 2.0 * rng.standard_normal(n)
+    alpha = 0.05 + 0.02 * rng.standard_normal(n)
+    fz = -v ** 2 * (0.012 + 0.55 * alpha)
+    assert lift_line_fit(fz, v, alpha) == pytest.approx((0.012, 0.55), rel=1e-10)
+    noisy = fz + 0.3 * rng.standard_normal(n)
+    design = np.column_stack([v ** 2, v ** 2 * alpha])
+    stderr = 0.3 * np.sqrt(np.diag(np.linalg.inv(design.T @ design)))
+    kcl0, kclalpha = lift_line_fit(np.append(noisy, np.nan), np.append(v, 18.0), np.append(alpha, 0.05))
+    assert abs(kcl0 - 0.012) < 4 * stderr[0] and abs(kclalpha - 0.55) < 4 * stderr[1]
+
+    est, truth = _series()
+    m = est["t"].size
+    truth["true_airspeed"] = 18.0 + rng.standard_normal(m)
+    truth["true_alpha"] = 0.05 + 0.01 * rng.standard_normal(m)
+    truth["fz"] = -truth["true_airspeed"] ** 2 * (0.012 + 0.55 * truth["true_alpha"])
+    est["kcl0"], est["kcl0_std"] = np.full(m, 0.013), np.full(m, 0.001)  # 0.001 off: within 2 std
+    est["kclalpha"] = np.full(m, 0.50)
+    est["kclalpha_std"] = np.where(np.arange(m) % 4 == 0, 0.03, 0.02)  # 0.05 off: within 2 x 0.03 only
+    ev = evaluate(est, truth, skip_s=100.0)
+    assert ev.coefficients["kcl0_fit_truth"] == pytest.approx(0.012, rel=1e-9)
+    assert ev.coefficients["kclalpha_fit_truth"] == pytest.approx(0.55, rel=1e-9)
+    assert ev.coverage["kcl0"] == 1.0 and ev.coverage["kclalpha"] == pytest.approx(0.25, abs=0.01)
+    assert "eq. 1 fitted to the true airspeed and alpha 0.5500" in format_table(ev)
+    del truth["fz"]
+    assert "kcl0" not in evaluate(est, truth).coverage
