@@ -78,9 +78,10 @@ with a standard deviation, a validity flag and the stall margin.
      The outputs above take the estimator's covariance and add the floor across the flight
      path only: along it the same error is the pitot scale's (gamma_std_floor), not twice;
    - the lift coefficients as published (the CSV's ``kcl0_std kclalpha_std``,
-     ``AeroCoefficients``): the estimator's covariance plus their per-flight errors
-     (``with_lift_line_floor``): K C_Lalpha times alpha_aero's unseen offset on K C_L0,
-     ``Settings.kclalpha_std_floor`` (relative) on K C_Lalpha;
+     ``AeroCoefficients``): the estimator's covariance with their per-flight errors
+     (``with_lift_line_floor``): K C_L0's standard deviation at least K C_Lalpha times
+     alpha_aero's (``Settings.kcl0_std_from_alpha``), ``Settings.kclalpha_std_floor``
+     (relative) on K C_Lalpha;
    - the lasting gust (``Settings.gust_mean_tau``, gust_mean.py): airspeed, alpha_aero and
      alpha_wind each take in quadrature the mean over that time of their difference from the
      same output with the gust set to zero; the total wind takes the airspeed's along body x
@@ -203,21 +204,23 @@ def with_steady_wind_floor(e: Estimate, floor: float, gamma_floor: float = 0.0) 
     return dataclasses.replace(e, cov=cov)
 
 
-def with_lift_line_floor(e: Estimate, alpha_offset: float, slope_floor: float) -> Estimate:
-    """``e`` with the lift line's per-flight error added to its published covariance: (K*C_Lalpha
-    alpha_offset)^2 to K*C_L0's variance, alpha_offset (rad) the alpha_aero offset that the
-    covariance cannot see (``Settings.alpha_aero_std_floor`` with the lasting gust's alpha_aero
-    offset in quadrature: at a given f_z an alpha offset d is a K*C_L0 offset K*C_Lalpha d), and
-    (K*C_Lalpha slope_floor)^2 to K*C_Lalpha's (``Settings.kclalpha_std_floor``, relative).
-    Diagonal: the two errors are counted apart. (Until 2026-12-22 the arrival covariance alone:
-    its 2-sigma bands held the lift line fitted to the flight's f_z on 0-71 % (K*C_L0) and 15-33 %
+def with_lift_line_floor(e: Estimate, kcl0_std_min: float, slope_floor: float) -> Estimate:
+    """``e`` with the lift line's per-flight error in its published covariance: K*C_L0's
+    variance at least kcl0_std_min^2 (1/m; the estimator passes K*C_Lalpha times alpha_aero's
+    standard deviation, ``Settings.kcl0_std_from_alpha``: at a given f_z and airspeed an alpha
+    error d is a K*C_L0 error K*C_Lalpha d, eq. 1, so K*C_L0 is known no better than alpha_aero
+    is; that standard deviation holds K*C_L0's own arrival variance, its floor, the lasting gust,
+    the airspeed's error and K*C_Lalpha's along the line of constant lift), and (K*C_Lalpha
+    slope_floor)^2 added to K*C_Lalpha's (``Settings.kclalpha_std_floor``, relative). The estimate
+    and the rest of the covariance unchanged. (Until 2026-12-22 the arrival covariance alone: its
+    2-sigma bands held the lift line fitted to the flight's f_z on 0-92 % (K*C_L0) and 2-33 %
     (K*C_Lalpha) of the ticks after 100 s on ten realistic training flights.)"""
-    if alpha_offset <= 0.0 and slope_floor <= 0.0:
+    kcl0_var = kcl0_std_min ** 2 if math.isfinite(kcl0_std_min) else 0.0
+    if kcl0_var <= e.cov[NX + 3, NX + 3] and slope_floor <= 0.0:
         return e
-    kclalpha = abs(float(e.p[4]))
     cov = np.array(e.cov, float)
-    cov[NX + 3, NX + 3] += (kclalpha * alpha_offset) ** 2
-    cov[NX + 4, NX + 4] += (kclalpha * slope_floor) ** 2
+    cov[NX + 3, NX + 3] = max(cov[NX + 3, NX + 3], kcl0_var)
+    cov[NX + 4, NX + 4] += (float(e.p[4]) * slope_floor) ** 2
     return dataclasses.replace(e, cov=cov)
 
 
@@ -589,7 +592,8 @@ class AirDataEstimator:
         pulled_lately = sample.t - self.last_pull_t <= s.cross_check_span
         floor = max(s.wind_s_std_floor, s.cross_check_fit_error) if pulled_lately else s.wind_s_std_floor
         e = with_steady_wind_floor(e, floor, s.gamma_std_floor)
-        e = with_lift_line_floor(e, math.hypot(s.alpha_aero_std_floor, self.lasting[1]), s.kclalpha_std_floor)
+        kcl0_std_min = abs(float(e.p[4])) * sd["alpha_aero"] if s.kcl0_std_from_alpha else 0.0
+        e = with_lift_line_floor(e, kcl0_std_min, s.kclalpha_std_floor)
         alpha_s, alpha_s_std = stall_alpha_estimate(e.alpha_aero, sd["alpha_aero"], e.alpha_wind, sd["alpha_wind"])
         margin = alpha_s - s.stall_alpha
         return AirData(

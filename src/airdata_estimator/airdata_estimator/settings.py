@@ -123,10 +123,14 @@ class Settings:
     # Standard deviation of alpha_aero that the covariance cannot see, rad (air_data.py): the
     # lift line's offset from the K*C_L0 / mean vertical gust trade (eq. 1 with f_z alone does
     # not separate them), which stays for a whole flight and differs from flight to flight.
-    # Added in quadrature to alpha_aero's standard deviation (and the stall margin's), and, as
-    # K*C_Lalpha times it (an alpha offset is a K*C_L0 offset), to K*C_L0's as published
-    # (air_data.with_lift_line_floor). 0: off.
+    # Added in quadrature to alpha_aero's standard deviation (and the stall margin's). 0: off.
     alpha_aero_std_floor: float = 0.0
+    # K*C_L0's standard deviation as published (the estimate CSV's kcl0_std, AeroCoefficients)
+    # at least K*C_Lalpha times alpha_aero's (air_data.with_lift_line_floor: at a given f_z an
+    # alpha error d is a K*C_L0 error K*C_Lalpha d). The arrival covariance alone held the lift
+    # line each flight's f_z shows (evaluation.lift_line_fit) on 28 % of the ticks after 100 s
+    # on realistic training flights. The estimate and the outputs unchanged.
+    kcl0_std_from_alpha: bool = False
     # Relative standard deviation of K*C_Lalpha that the arrival covariance cannot see: its
     # per-flight error from the lift line the flight's own f_z shows (evaluation.lift_line_fit),
     # 8-25 % RMS on realistic 6 m/s flights, against the covariance's 2 %. Added to K*C_Lalpha's

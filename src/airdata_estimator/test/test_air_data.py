@@ -539,28 +539,35 @@ def test_the_pitot_scale_floor_widens_gamma_as_published_and_nothing_else_there(
 
 
 def test_the_lift_line_floors_widen_the_lift_coefficients_as_published_and_nothing_else():
-    """with_lift_line_floor: (K*C_Lalpha alpha_offset)^2 on K*C_L0's variance (an alpha offset at a
-    given f_z is a K*C_L0 offset), (K*C_Lalpha slope_floor)^2 on K*C_Lalpha's; the estimate and the
-    rest of the covariance unchanged; in the estimator, alpha_offset is alpha_aero_std_floor with
-    the lasting gust's offset (none yet on the first tick), slope_floor kclalpha_std_floor."""
+    """with_lift_line_floor: K*C_L0's variance at least kcl0_std_min^2, (K*C_Lalpha slope_floor)^2
+    added to K*C_Lalpha's; the estimate and the rest of the covariance unchanged. In the
+    estimator (kcl0_std_from_alpha) kcl0_std_min is K*C_Lalpha times alpha_aero's standard
+    deviation, which holds K*C_L0's own term, so it is never below the arrival's."""
     from airdata_estimator.air_data import with_lift_line_floor
     e = _estimate(0.0)
-    wide = with_lift_line_floor(e, 0.01, 0.15)
+    wide = with_lift_line_floor(e, 0.002, 0.15)
     np.testing.assert_array_equal(wide.p, e.p)
-    assert wide.p_std[3] ** 2 - e.p_std[3] ** 2 == pytest.approx((KA * 0.01) ** 2, rel=1e-9)
+    assert wide.p_std[3] == pytest.approx(0.002, rel=1e-12)  # the arrival's 1e-4 raised
     assert wide.p_std[4] ** 2 - e.p_std[4] ** 2 == pytest.approx((KA * 0.15) ** 2, rel=1e-9)
     keep = np.ones(9, bool)
     keep[[6, 7]] = False
     np.testing.assert_array_equal(wide.cov[keep][:, keep], e.cov[keep][:, keep])
-    assert with_lift_line_floor(e, 0.0, 0.0) is e
+    assert with_lift_line_floor(e, 1e-5, 0.15).p_std[3] == e.p_std[3]  # never lowered
+    assert with_lift_line_floor(e, 0.0, 0.0) is e and with_lift_line_floor(e, math.nan, 0.0) is e
     sample = _sample(0.0)
-    plain = AirDataEstimator("mhe", load_settings("default")).step(sample).estimate
-    floored = AirDataEstimator("mhe", load_settings("default", alpha_aero_std_floor=0.0075,
-                                                    kclalpha_std_floor=0.15)).step(sample).estimate
-    np.testing.assert_array_equal(floored.p, plain.p)
-    assert floored.p_std[3] ** 2 - plain.p_std[3] ** 2 == pytest.approx((plain.p[4] * 0.0075) ** 2, rel=1e-9)
-    assert floored.p_std[4] ** 2 - plain.p_std[4] ** 2 == pytest.approx((plain.p[4] * 0.15) ** 2, rel=1e-9)
-    assert load_settings("real").kclalpha_std_floor == 0.15 and load_settings("default").kclalpha_std_floor == 0.0
+    plain_est = AirDataEstimator("mhe", load_settings("default"))
+    floored_est = AirDataEstimator("mhe", load_settings("default", kcl0_std_from_alpha=True, kclalpha_std_floor=0.15))
+    for k in range(30):
+        plain, floored = plain_est.step(_sample(0.1 * k)), floored_est.step(_sample(0.1 * k))
+    a, b = plain.estimate, floored.estimate
+    np.testing.assert_array_equal(b.p, a.p)
+    assert (b.airspeed, b.alpha_aero, floored.alpha_aero_std) == (a.airspeed, a.alpha_aero, plain.alpha_aero_std)
+    assert b.p_std[3] == pytest.approx(max(a.p_std[3], abs(a.p[4]) * plain.alpha_aero_std), rel=1e-9)
+    assert b.p_std[3] >= a.p_std[3]
+    assert b.p_std[4] ** 2 - a.p_std[4] ** 2 == pytest.approx((a.p[4] * 0.15) ** 2, rel=1e-9)
+    real = load_settings("real")
+    assert real.kclalpha_std_floor == 0.15 and real.kcl0_std_from_alpha
+    assert load_settings("default").kclalpha_std_floor == 0.0 and not load_settings("paper").kcl0_std_from_alpha
     with pytest.raises(SettingsError, match="kclalpha_std_floor"):
         load_settings("default", kclalpha_std_floor=-0.1)
 

@@ -7,7 +7,7 @@ import pytest
 
 from airdata_estimator.air_data import AirDataEstimator
 from airdata_estimator.gust_mean import GustMean, gust_offsets, lift_line_q
-from airdata_estimator.samples import COLUMNS, Estimate, Sample, SolverInfo
+from airdata_estimator.samples import Estimate, Sample, SolverInfo
 from airdata_estimator.settings import SettingsError, load_settings
 
 OK = SolverInfo("test", True, "ok", 1, 0.0, 0.0)
@@ -55,8 +55,7 @@ def test_offsets_are_each_output_minus_its_value_with_the_steady_wind_alone():
 
 def test_the_estimate_is_unchanged_and_only_the_standard_deviations_grow():
     """Two AirDataEstimators, gust_mean_tau off and on, on the same samples: the same estimates;
-    the airspeed's variance larger by the lasting d_Va^2 exactly, and K*C_L0's as published by
-    (K*C_Lalpha d_alpha)^2 (air_data.with_lift_line_floor), the rest of the row the same."""
+    the airspeed's variance larger by the lasting d_Va^2 exactly."""
     def sample(k):
         t = 0.1 * k
         gust = 0.8 * math.sin(0.3 * t) + 0.5  # a gust along the flight path with a lasting part
@@ -65,14 +64,10 @@ def test_the_estimate_is_unchanged_and_only_the_standard_deviations_grow():
                       va * math.cos(0.03) / 1.1, 100.0)
     off = AirDataEstimator("mhe", load_settings("default"))
     on = AirDataEstimator("mhe", load_settings("default", gust_mean_tau=5.0))
-    kcl0_std = COLUMNS.index("kcl0_std")
     for k in range(80):
         a, b = off.step(sample(k)), on.step(sample(k))
-        row_a, row_b = a.estimate.row(), b.estimate.row()
-        assert row_a[:kcl0_std] == row_b[:kcl0_std] and row_a[kcl0_std + 1:] == row_b[kcl0_std + 1:]
+        assert a.estimate.row() == b.estimate.row()
     assert b.estimate.valid and np.all(on.lasting != 0.0)
-    assert b.estimate.p_std[3] ** 2 - a.estimate.p_std[3] ** 2 == pytest.approx(
-        (b.estimate.p[4] * on.lasting[1]) ** 2, rel=1e-9)
     assert b.airspeed_std ** 2 - a.airspeed_std ** 2 == pytest.approx(on.lasting[0] ** 2, rel=1e-9)
     assert b.alpha_aero_std ** 2 - a.alpha_aero_std ** 2 == pytest.approx(on.lasting[1] ** 2, rel=1e-9)
     assert np.all(off.lasting == 0.0)

@@ -178,16 +178,17 @@ gamma_std_floor: 0.015
 # used for gamma, the smallest floor reaching 90 %, would give 0.1 deg: 0.904, with two
 # flights at 0.66-0.70; the RMS of the offsets is what the standard deviation should hold.)
 alpha_aero_std_floor: 0.0075
-# It also widens K*C_L0's published standard deviation, as K*C_Lalpha times it (with the lasting
-# gust's alpha_aero offset in quadrature; air_data.with_lift_line_floor): an alpha offset is a
-# K*C_L0 offset. K*C_Lalpha's own per-flight error the covariance does not see (settings.py),
-# relative: on the training flights (seeds 20-29, after 100 s) against the lift line each
-# flight's f_z shows at its true airspeed and alpha (evaluation.lift_line_fit: K*C_L0
-# 0.0144-0.0148, K*C_Lalpha 0.502-0.509), K*C_Lalpha is 0.04-0.12 off RMS per flight, 15 % of
-# it RMS over the ten, while its standard deviation said 2 % (2-sigma coverage 0.02-0.33): the
-# floor is that RMS, as for alpha_aero. Coverage there 0.92-1.00 (mean 0.99); 0.12 would give
-# a mean of 0.94 with a flight at 0.74. K*C_L0's with the derived floor alone: 0.84-1.00 (was
-# 0.01-0.92). 2026-12-22.
+# The lift coefficients as published (settings.py, air_data.with_lift_line_floor), against the
+# lift line each flight's f_z shows at its true airspeed and alpha (evaluation.lift_line_fit;
+# K*C_L0 0.0144-0.0148, K*C_Lalpha 0.502-0.509 on the training flights, seeds 20-29, after
+# 100 s), where the arrival covariance said 5-7 % and 2 % while they were 9-44 % and 9-25 % off
+# RMS per flight (2-sigma coverage 0.00-0.92 and 0.02-0.33): K*C_L0's standard deviation is at
+# least K*C_Lalpha times alpha_aero's (no number to choose: an alpha error is a K*C_L0 error),
+# coverage 0.99-1.00 there. K*C_Lalpha takes its per-flight error relative to it, the RMS over
+# the ten flights of its relative error (the rule alpha_aero's floor follows): 0.15. Coverage
+# there with 0, 0.05, 0.08, 0.10, 0.12, 0.15, 0.20: mean 0.20, 0.55, 0.79, 0.89, 0.94, 0.99,
+# 1.00, lowest flight 0.02 .. 0.92 (0.15), 0.98. 2026-12-22.
+kcl0_std_from_alpha: true
 kclalpha_std_floor: 0.15
 # The lasting gust (settings.py, gust_mean.py), s: 60, the pitot monitor's long-term time
 # scale (pitot_bias_tau), not chosen on flights. Why (2026-12-18): in W6 = 10-12 m/s the
