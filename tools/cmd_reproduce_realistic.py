@@ -9,8 +9,8 @@ latency, stepped through the pitot monitor and the MHE, evaluated against its tr
 - accuracy: ``--seeds`` fault-free 700 s flights from ``--first-seed`` (default 5 from seed
   3: seeds 1 and 2 chose the preset), first ``--skip`` seconds left out; RMSE beside the
   trivial baselines (the total wind's and the steady wind's, the steady wind also as a
-  horizontal vector), the 2-sigma coverage of every output with a standard deviation,
-  gamma after 200 s against the true scale 1.15 and against the effective scale
+  horizontal vector), the 2-sigma coverage of every output with a standard deviation (the
+  lift coefficients' against the lift line of each flight's own f_z), gamma after 200 s against the true scale 1.15 and against the effective scale
   (u_r over the healthy reading: the pitot's 0.3 m/s offset makes it 1.128 at 18 m/s);
 - faults: each of pitot_blocked, pitot_drift, pitot_dropout at ``--fault-at`` s on the
   first three seeds: detection delay after the fault became visible (evaluation.py; negative:
@@ -176,6 +176,11 @@ def main(args: argparse.Namespace) -> int:
         shares = [100 * r[flag]["share_valid"] for r in acc if r.get(flag)]
         if shares:
             print(f"{flag} on {_mean_sd(shares)} % of the ticks")
+    for name, label in (("kcl0", "K*C_L0"), ("kclalpha", "K*C_Lalpha")):  # against eq. 1 fitted to the flight
+        cov = [r["coverage"].get(name) for r in acc]
+        if cov and None not in cov:
+            print(f"{label}: 2-sigma coverage {_mean_sd(cov)} against the lift line of the flight's own f_z "
+                  f"(evaluation.lift_line_fit; per seed {', '.join(f'{c:.2f}' for c in cov)})")
     gam = [r["gamma_after_200s"] for r in acc]
     eff = [r["coefficients"].get("gamma_effective_truth") for r in acc]
     va, raw = [r["rmse"]["airspeed_mps"] for r in acc], [r["baselines"]["airspeed_mps"] for r in acc]
