@@ -26,9 +26,13 @@ def _coefficient(ax, evs, key, ref_key, title):
         std = s[f"{key}_std"]
         ax.fill_between(s["t"], s[key] - 3 * std, s[key] + 3 * std, color=line.get_color(), alpha=0.15,
                         label=f"{label} 3-sigma")
-    ref = next(iter(evs.values())).coefficients.get(ref_key)
+    coefficients = next(iter(evs.values())).coefficients
+    ref = coefficients.get(ref_key)
     if ref is not None:
         ax.axhline(ref, color="k", ls="--", lw=1, label="airframe")
+    fit = coefficients.get(f"{key}_fit_truth")  # what the flight's own f_z shows (evaluation.lift_line_fit)
+    if fit is not None:
+        ax.axhline(fit, color="k", ls=":", lw=1.2, label="eq. 1 fitted to the true airspeed and alpha")
     ax.set_title(title)
     ax.set_xlabel("t (s)")
     ax.legend(fontsize=7)
