@@ -10,8 +10,9 @@ latency, stepped through the pitot monitor and the MHE, evaluated against its tr
   3: seeds 1 and 2 chose the preset), first ``--skip`` seconds left out; RMSE beside the
   trivial baselines (the total wind's and the steady wind's, the steady wind also as a
   horizontal vector), the 2-sigma coverage of every output with a standard deviation (the
-  lift coefficients' against the lift line of each flight's own f_z), gamma after 200 s against the true scale 1.15 and against the effective scale
-  (u_r over the healthy reading: the pitot's 0.3 m/s offset makes it 1.128 at 18 m/s);
+  lift coefficients' against the lift line of each flight's own f_z), gamma after 200 s
+  against the true scale 1.15 and against the effective scale (u_r over the healthy
+  reading: the pitot's 0.3 m/s offset makes it 1.128 at 18 m/s);
 - faults: each of pitot_blocked, pitot_drift, pitot_dropout at ``--fault-at`` s on the
   first three seeds: detection delay after the fault became visible (evaluation.py; negative:
   found before it showed), false alarms before the fault's start, airspeed RMSE from it;

@@ -95,6 +95,12 @@ def lift_line_fit(fz: np.ndarray, airspeed: np.ndarray, alpha: np.ndarray) -> tu
     return float(kcl0), float(kclalpha)
 
 
+def _coverage(err: np.ndarray, std: np.ndarray) -> float:
+    """The share of ticks with |err| <= 2 std, over those where both are finite; NaN if none."""
+    ok = np.isfinite(err) & np.isfinite(std)
+    return float(np.mean(np.abs(err[ok]) <= 2.0 * std[ok])) if ok.any() else float("nan")
+
+
 def _rmse(err: np.ndarray) -> float:
     err = err[np.isfinite(err)]
     return float(np.sqrt(np.mean(err ** 2))) if err.size else float("nan")
@@ -200,9 +206,7 @@ def evaluate(est: dict[str, np.ndarray], truth: dict[str, np.ndarray], skip_s: f
     for k, std_name in COVERED.items():
         if std_name in est and k in err:
             scale = deg if k.endswith("_deg") else 1.0
-            e, sd = err[k][keep], est[std_name][keep] * scale
-            ok = np.isfinite(e) & np.isfinite(sd)
-            coverage[k] = float(np.mean(np.abs(e[ok]) <= 2.0 * sd[ok])) if ok.any() else float("nan")
+            coverage[k] = _coverage(err[k][keep], est[std_name][keep] * scale)
     beta_valid = _on_flagged(est["beta_valid"], keep, err, base, {"beta_deg": "deg"}) if "beta_valid" in est else {}
     wind_valid = (_on_flagged(est["wind_valid"], keep, err, base, {"wind_n_mps": "n_mps", "wind_e_mps": "e_mps"})
                   if "wind_valid" in est else {})
@@ -226,10 +230,9 @@ def evaluate(est: dict[str, np.ndarray], truth: dict[str, np.ndarray], skip_s: f
         fit = lift_line_fit(tr["fz"][keep], tr["true_airspeed"][keep], tr["true_alpha"][keep])
         for name, value in zip(("kcl0", "kclalpha"), fit):
             coefficients[f"{name}_fit_truth"] = value
-            e, sd = est[name][keep] - value, est[f"{name}_std"][keep]
-            ok = np.isfinite(e) & np.isfinite(sd)
-            if ok.any():
-                coverage[name] = float(np.mean(np.abs(e[ok]) <= 2.0 * sd[ok]))
+            covered = _coverage(est[name][keep] - value, est[f"{name}_std"][keep])
+            if not math.isnan(covered):
+                coverage[name] = covered
     scored = "pitot_fault" in est and "true_pitot" in tr
     pitot_fault = _pitot_fault_scores(t, est, tr, err, fault_at) if scored else {}
     # wind error in body axes (Fig. 7)

@@ -220,7 +220,8 @@ wind_s_std_floor: 0.31
 # agree within it (0.30-1.04 m/s median), so the standard deviations barely change (airspeed
 # coverage 0.79 / 0.99 unchanged on seeds 21 / 23); in an 8 m/s wind with W6 8 (seed 62) the
 # MHE's steady wind is 2.7 m/s off and the fit 0.8: airspeed coverage 0.16 -> 0.98, steady
-# wind east 0.00 -> 1.00 (docs/readme-long-form.md, "Other winds"). The estimate itself does not change.
+# wind east 0.00 -> 1.00 (docs/readme-long-form.md, "Other winds"). The estimate itself does
+# not change.
 cross_check_span: 90.0
 # While the cross-check widens, the pitot monitor's fixed threshold doubles (0.15 -> 0.30;
 # its spread-based one is not scaled; pitot_monitor.py): on four flights in 8-12 m/s (seeds
