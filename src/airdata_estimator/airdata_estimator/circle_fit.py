@@ -4,8 +4,8 @@ The MHE learns the steady wind slowly (eq. 54-56 give it a tight prior and a sma
 noise), and in a strong wind or strong turbulence it can settle metres per second off while
 its covariance says a few centimetres: then every output built on the wind is wrong and
 sure of it (docs/readme-long-form.md, "Other winds": 8 m/s wind, airspeed 2-sigma coverage
-0.16). This module gives an independent estimate to compare against. It uses no lift model, only the wind
-triangle, which a full circle makes observable (the seed's section on observability: the
+0.16). This module gives an independent estimate to compare against. It uses no lift model,
+only the wind triangle, which a full circle makes observable (the seed's section on observability: the
 wind is seen in turns):
 
     R_n^b(k) v^n(k) = [gamma u_r^m(k), 0, c u_r^m(k)]^T + R_n^b(k) [w_n, w_e, 0]^T
