@@ -16,7 +16,10 @@ latency, stepped through the pitot monitor and the MHE, evaluated against its tr
 - faults: each of pitot_blocked, pitot_drift, pitot_dropout at ``--fault-at`` s on the
   first three seeds: detection delay after the fault became visible (evaluation.py; negative:
   found before it showed), false alarms before the fault's start, airspeed RMSE from it;
-- false alarms: ``--free`` fault-free 600 s flights (seeds 10, 11, ...).
+- false alarms: ``--free`` fault-free 600 s flights (seeds 10, 11, ...);
+- the drift target's bound: drift_bound.py's oracle over all the fault-free flights (how soon
+  a detector that knew the true steady wind and pitot scale could find a drift; ``--json``
+  keeps it as the row of kind ``drift_bound``).
 
 Prints the tables with each target of the issue and MET/MISSED; ``--json`` keeps every number.
 """
@@ -122,6 +125,10 @@ def _run(job):
         simulate_flight(flight, seed, duration, fault, wind)
         fault_at = None if fault is None else parse_fault(fault).t
         scores = estimate_and_score(flight, load_settings(config), skip, fault_at)
+        if fault is None:  # a healthy flight: the drift oracle's too (drift_bound.py)
+            from airdata_estimator.drift_bound import oracle_flight
+            from airdata_estimator.evaluation import read_truth
+            scores["oracle"] = oracle_flight(read_truth(flight), skip)
     return {"kind": kind, "seed": seed, "fault": fault, **scores}
 
 
@@ -217,8 +224,35 @@ def main(args: argparse.Namespace) -> int:
     free = [r for r in results if r["kind"] == "free"]
     alarms = sum(r["pitot_fault"].get("false_alarms", 0) for r in free)
     print(f"\n- each fault detected within 5 s of becoming visible (or before): {_verdict(ok_delay)}")
+    bound = _drift_bound(results, args.skip, seeds[:3], args.fault_at)
+    if bound:
+        same = ", ".join(f"{d:.1f}" for d in bound["delays_on_the_drift_flights_s"])
+        print(f"  (what any detector comparing the pitot with GNSS could do, drift_bound.py: an oracle that knows the "
+              f"true steady wind and pitot scale, its threshold the largest value on these {bound['flights']} healthy "
+              f"flights, finds {bound['drifts']} drifts injected into them {bound['delay_median_s']:.1f} s after they "
+              f"show (median; 10-90 % {bound['delay_p10_s']:.1f}-{bound['delay_p90_s']:.1f} s), "
+              f"{100 * bound['share_within_5s']:.0f} % within 5 s; the drifts of the table above, the same flights, "
+              f"{same} s)")
     print(f"- airspeed RMSE during the fault <= 1.5 m/s: {_verdict(ok_rmse)}")
     print(f"- false detections over {len(free)} fault-free 600 s flights: {alarms} -> {_verdict(alarms == 0)}")
     if args.json:
-        pathlib.Path(args.json).write_text(json.dumps(results, indent=2))
+        rows = [{k: v for k, v in r.items() if k != "oracle"} for r in results]
+        if bound:
+            rows.append({"kind": "drift_bound", **bound})
+        pathlib.Path(args.json).write_text(json.dumps(rows, indent=2))
     return 0
+
+
+def _drift_bound(results: list[dict], skip: float, drift_seeds: list[int], fault_at: float) -> dict | None:
+    """drift_bound.drift_detection_bound over the healthy flights (accuracy and free), summarised,
+    with the oracle's delay on the drift flights (``drift_seeds``' accuracy flights, the same
+    flights without the fault: the fault changes only the reading); None without any."""
+    from airdata_estimator.drift_bound import drift_detection_bound
+
+    healthy = sorted((r for r in results if "oracle" in r), key=lambda r: (r["kind"], r["seed"]))
+    if not healthy:
+        return None
+    bound = drift_detection_bound([r["oracle"] for r in healthy], skip)
+    same = [bound.test.delay(r["oracle"], fault_at)[0] for r in healthy
+            if r["kind"] == "accuracy" and r["seed"] in drift_seeds]
+    return {"flights": len(healthy), **bound.summary(), "delays_on_the_drift_flights_s": same}

@@ -244,13 +244,19 @@ def evaluate(est: dict[str, np.ndarray], truth: dict[str, np.ndarray], skip_s: f
                       pitot_fault, wind_valid, alpha_valid, airspeed_valid, stall)
 
 
+def fault_visible(t: np.ndarray, pitot: np.ndarray, true_pitot: np.ndarray) -> np.ndarray:
+    """Per tick: is a pitot fault visible, the reading's mean over the last second more than
+    VISIBLE_MPS off the healthy reading, or missing? Arrays of one shape, m/s."""
+    n = max(1, int(round(1.0 / np.median(np.diff(t))))) if t.size > 1 else 1
+    dev = np.nan_to_num(np.abs(pitot - true_pitot), nan=np.inf)
+    mean_dev = np.convolve(dev, np.ones(n) / n, mode="full")[:dev.size]  # last second
+    return (mean_dev > VISIBLE_MPS) | ~np.isfinite(pitot)
+
+
 def _pitot_fault_scores(t, est, tr, err, fault_at: float | None = None) -> dict[str, float | None]:
     """When a pitot fault became visible, when it was detected, false alarms, airspeed RMSE during
     it (from ``fault_at`` where it is known, else from when it became visible)."""
-    dev = np.abs(tr["pitot"] - tr["true_pitot"])
-    n = max(1, int(round(1.0 / np.median(np.diff(t))))) if t.size > 1 else 1
-    mean_dev = np.convolve(np.nan_to_num(dev, nan=np.inf), np.ones(n) / n, mode="full")[:dev.size]  # last second
-    visible = (mean_dev > VISIBLE_MPS) | ~np.isfinite(tr["pitot"])
+    visible = fault_visible(t, tr["pitot"], tr["true_pitot"])
     flagged = est["pitot_fault"] > 0.5
     t_visible = float(t[np.argmax(visible)]) if visible.any() else None
     start = fault_at if fault_at is not None else t_visible
