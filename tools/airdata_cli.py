@@ -41,7 +41,7 @@ COMMANDS: dict[str, tuple[str, str]] = {
                                                    "(11 effects x seeds, null, pairs; an hour)"),
     "reproduce": ("cmd_reproduce", "the paper's results table over 5 seeds and 3 other winds (minutes)"),
     "reproduce-realistic": ("cmd_reproduce_realistic",
-                            "realistic sensors: accuracy over 5 seeds, pitot faults, false alarms (about 4 minutes)"),
+                            "realistic sensors: accuracy over 5 seeds, pitot faults, false alarms (about 5 minutes)"),
     "tune-check": ("cmd_tune_check", "a preset against the best tuning of 20 variants on flights it never saw "
                                      "(realistic sensors, 5 seeds; about 20 minutes)"),
 }
