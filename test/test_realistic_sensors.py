@@ -133,3 +133,30 @@ def test_in_strong_wind_and_light_turbulence_a_measured_w6_keeps_the_airspeed(tm
     auto, meas = m["real"], m[str(measured)]
     assert meas["rmse"]["airspeed_mps"] < 0.5 * auto["rmse"]["airspeed_mps"]
     assert meas["rmse"]["airspeed_mps"] <= 0.2 and meas["coverage_2sigma"]["airspeed_mps"] >= 0.95
+
+
+def test_a_gnss_latency_unlike_the_configs_is_measured_warned_about_and_used_on_request(tmp_path):
+    """A receiver 0.25 s late where ``real`` assumes 0.1 s (seed 8, 300 s): ``estimate``
+    measures the latency from the log's own kinematics (gnss_latency.py; 0.250 +- 0.011 s
+    here), warns that the config's is 0.15 s off, and with ``--gnss-latency auto`` uses it:
+    alpha_aero 1.08 -> 0.70 deg RMSE after 100 s on this flight. (On 16 random flights with
+    latencies 0-0.32 s: 12 better, median 0.80 -> 0.63 deg; README "GNSS latency".)"""
+    flight = tmp_path / "flight.csv"
+    r = airdata("simulate", "--sensors", "realistic", "--seed", "8", "--duration", "300",
+                "--sensor", "gnss_velocity_latency=0.25", "--out", str(flight))
+    assert r.returncode == 0, r.stderr
+    alpha, lines = {}, {}
+    for flag in ((), ("--gnss-latency", "auto")):
+        est, metrics = tmp_path / "est.csv", tmp_path / "m.json"
+        r = airdata("estimate", str(flight), "--config", "real", *flag, "--out", str(est))
+        assert r.returncode == 0, r.stderr
+        lines[flag] = r.stdout.splitlines()[0]
+        r = airdata("evaluate", str(est), "--truth", str(flight), "--json", str(metrics))
+        assert r.returncode == 0, r.stderr
+        alpha[flag] = json.loads(metrics.read_text())["rmse"]["alpha_aero_deg"]
+    import re
+    measured = float(re.search(r"GNSS velocity latency (-?[\d.]+) \+- ([\d.]+) s", lines[()]).group(1))
+    assert abs(measured - 0.25) < 0.03
+    assert "using the config's 0.100 s. WARNING" in lines[()]
+    assert f"using {measured:.3f} s (--gnss-latency auto)" in lines[("--gnss-latency", "auto")]
+    assert alpha[("--gnss-latency", "auto")] < 0.8 * alpha[()]

@@ -4,7 +4,13 @@ The CSV has ``samples.COLUMNS`` (the estimate), then ``air_data.OUTPUT_COLUMNS``
 deviations of airspeed, alphas and beta; pitot_fault, beta_valid, stall_margin,
 stall_margin_std, stall_warning; the total wind's standard deviations and wind_valid;
 alpha_valid, airspeed_valid), then
-the solver's columns ``EXTRA``."""
+the solver's columns ``EXTRA``.
+
+The GNSS velocity's latency is measured from the log's own kinematics on every run
+(``gnss_latency``) and printed beside the one used: the config's ``gnss_velocity_latency``,
+or ``--gnss-latency`` (a number of seconds, or ``auto``: the measured one). A config that
+the log contradicts (more than ``LATENCY_WARN_S`` and 3 standard deviations off) is
+warned about, since a latency 0.1 s off triples alpha_aero's error."""
 from __future__ import annotations
 
 import argparse
@@ -17,10 +23,45 @@ import numpy as np
 
 from .air_data import ALL_COLUMNS, AirDataEstimator
 from .estimators import ESTIMATORS
-from .flightlog import FlightLogError, read_flight_log
+from .flightlog import FlightLogError, read_flight_log, read_kinematics
+from .gnss_latency import LatencyError, fit_gnss_latency
 from .settings import load_settings
 
 EXTRA = ("valid", "solver_ok", "iterations", "solve_time_ms")
+LATENCY_WARN_S = 0.02  # s: a config's latency this far (and 3 std) from the log's is warned about
+
+
+def _latency_arg(text: str) -> str | float:
+    if text == "auto":
+        return text
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expects 'auto' or seconds, not '{text}'") from None
+    if not 0.0 <= value <= 1.0:
+        raise argparse.ArgumentTypeError(f"must be in [0, 1] s, not {text}")
+    return value
+
+
+def gnss_latency_choice(flight, configured: float, requested: str | float | None) -> tuple[float, str]:
+    """The GNSS latency (s) to use and a line saying what the log's kinematics measured."""
+    try:
+        fit = fit_gnss_latency(*read_kinematics(flight))
+    except LatencyError as exc:
+        if requested == "auto":
+            raise FlightLogError(f"{flight}: --gnss-latency auto: {exc}") from None
+        return (configured if requested is None else requested), f"not measured: {exc}"
+    if requested == "auto":
+        used = min(max(fit.latency_s, 0.0), 1.0)
+        return used, f"{fit.summary()}; using {used:.3f} s (--gnss-latency auto)"
+    used = configured if requested is None else requested
+    source = "the config's" if requested is None else "--gnss-latency"
+    line = f"{fit.summary()}; using {source} {used:.3f} s"
+    off = abs(used - fit.latency_s)
+    if off > max(LATENCY_WARN_S, 3.0 * fit.std_s):
+        line += (f". WARNING: {off:.3f} s off what the log says; a latency 0.1 s off triples alpha's "
+                 f"error: set gnss_velocity_latency or rerun with --gnss-latency auto")
+    return used, line
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -29,6 +70,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--window", type=int, help="MHE window L (intervals; default from the config)")
     parser.add_argument("--config", default="default",
                         help="estimator settings: a preset (default, paper, real) or a YAML path")
+    parser.add_argument("--gnss-latency", type=_latency_arg, metavar="auto|S",
+                        help="GNSS velocity latency, s, in place of the config's gnss_velocity_latency; "
+                             "auto: the one measured from the log's own kinematics")
     parser.add_argument("--out", required=True, help="estimate CSV to write")
 
 
@@ -39,6 +83,10 @@ def main(args: argparse.Namespace) -> int:
     out = pathlib.Path(args.out)
     if not out.parent.exists() or out.is_dir():
         raise FlightLogError(f"cannot write {out}: {'it is a directory' if out.is_dir() else 'no such folder'}")
+    latency, latency_line = gnss_latency_choice(args.flight, settings.gnss_velocity_latency, args.gnss_latency)
+    print(f"estimate: {latency_line}")
+    if latency != settings.gnss_velocity_latency:
+        settings = load_settings(args.config, window=args.window, gnss_velocity_latency=latency)
     samples, report = read_flight_log(args.flight, rate=settings.rate,
                                       gnss_latency=settings.gnss_velocity_latency)
     estimator = AirDataEstimator(args.estimator, settings)

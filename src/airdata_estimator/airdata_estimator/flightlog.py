@@ -90,9 +90,9 @@ def read_columns(path: pathlib.Path | str, required=REQUIRED) -> tuple[dict[str,
     return {name: arr[:, k] for k, name in enumerate(required)}, arr.shape[0]
 
 
-def read_flight_log(path: pathlib.Path | str, rate: float = 10.0, max_gap: float = 0.5,
-                    gnss_latency: float = 0.0) -> tuple[list[Sample], LogReport]:
-    cols, n_rows = read_columns(path)
+def _usable_rows(cols: dict[str, np.ndarray], n_rows: int) -> tuple[dict[str, np.ndarray], int, int]:
+    """The rows with every required value finite (the pitot may be NaN: a dropout) and an
+    increasing time; and how many were skipped for each reason."""
     good = np.all([np.isfinite(cols[c]) for c in REQUIRED if c != "pitot"], axis=0) if n_rows else np.zeros(0, bool)
     good &= ~np.isinf(cols["pitot"])
     skipped_bad = int(n_rows - good.sum())
@@ -106,7 +106,22 @@ def read_flight_log(path: pathlib.Path | str, rate: float = 10.0, max_gap: float
         else:
             last = ti
     skipped_time = int((~keep).sum())
-    cols = {k: v[keep] for k, v in cols.items()}
+    return {k: v[keep] for k, v in cols.items()}, skipped_bad, skipped_time
+
+
+def read_kinematics(path: pathlib.Path | str) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """The log's usable rows as t (N,; s), specific force (N, 3; FRD, m/s^2), attitude
+    (N, 3; roll, pitch, yaw, rad) and GNSS velocity (N, 3; NED, m/s), as logged (no
+    latency shift, no resampling): what ``gnss_latency.fit_gnss_latency`` takes."""
+    cols, _, _ = _usable_rows(*read_columns(path))
+    stack = lambda names: np.column_stack([cols[c] for c in names])
+    return cols["t"], stack(("fx", "fy", "fz")), stack(("roll", "pitch", "yaw")), stack(("vn", "ve", "vd"))
+
+
+def read_flight_log(path: pathlib.Path | str, rate: float = 10.0, max_gap: float = 0.5,
+                    gnss_latency: float = 0.0) -> tuple[list[Sample], LogReport]:
+    cols, n_rows = read_columns(path)
+    cols, skipped_bad, skipped_time = _usable_rows(cols, n_rows)
     t = cols["t"]
     if gnss_latency > 0.0 and t.size:
         aligned = t + gnss_latency <= t[-1] + 1e-9

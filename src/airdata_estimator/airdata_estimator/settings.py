@@ -84,7 +84,8 @@ class Settings:
     # (dimensionless), e.g. as ``airdata discrepancy --model estimator`` finds it. 0: eq. 1 as printed.
     lift_pitch_rate: float = 0.0
     # GNSS velocity latency, s: the receiver reports the velocity of this long ago (a datasheet
-    # or autopilot parameter: ArduPilot GPS_DELAY_MS, PX4 EKF2_GPS_DELAY). The flight-log
+    # or autopilot parameter: ArduPilot GPS_DELAY_MS, PX4 EKF2_GPS_DELAY; or measured from a
+    # logged flight, gnss_latency.py, which ``airdata estimate`` prints). The flight-log
     # reader and the node pair each sample with the velocity reported this much later.
     gnss_velocity_latency: float = 0.0
     # Divergence (air_data.py): the normalised squared residual of the newest sample, smoothed

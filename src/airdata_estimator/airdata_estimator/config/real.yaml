@@ -19,7 +19,9 @@
 #  - gamma free: P0 0.01 (sigma 0.1 around 1), Q 1e-10 per tick (the paper: 1e-8 and 1e-21,
 #    i.e. gamma known; a real pitot reads 10-20 % off);
 #  - gnss_velocity_latency 0.1 s (the receiver's): without it the 0.1 s lag of the vertical
-#    velocity halves K*C_Lalpha (0.27 instead of 0.49-0.55 on seed 1);
+#    velocity halves K*C_Lalpha (0.27 instead of 0.49-0.55 on seed 1); the ALFA flight's own
+#    kinematics say 0.107 +- 0.014 s (gnss_latency.py). `airdata estimate` prints what a log
+#    says and warns where this is off; --gnss-latency auto uses it (README "GNSS latency");
 #  - turbulence_mean_tau 60 s (mhe.py) until 2026-12-18, then the pitot's log-Jacobian instead
 #    (gamma_jacobian_weight, below): turbulence has zero mean; without either, in W6 = 6 m/s
 #    turbulence gamma stalled 2-4 % low (1.10 of 1.128; airspeed 0.4-0.6 m/s off) with the

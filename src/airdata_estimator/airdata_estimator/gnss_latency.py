@@ -1,0 +1,186 @@
+"""The GNSS velocity's latency, measured from the flight log itself.
+
+The MHE pairs each GNSS velocity with the attitude and the specific force of the same
+instant (``Settings.gnss_velocity_latency``; ``flightlog`` shifts the velocity columns).
+A latency set wrong by 0.1 s triples alpha_aero's error on the paper's mission with the
+realistic sensors (0.32 -> 0.97 deg; README "GNSS latency"), and receivers differ: the
+datasheet or the autopilot's GPS_DELAY_MS / EKF2_GPS_DELAY is a guess at best.
+
+The velocity's rate of change is known without any wind or aerodynamics: in NED,
+
+    dv/dt = R_b^n f^b + (0, 0, g)
+
+with f^b the specific force (FRD) and R_b^n from the AHRS attitude. So over each window
+[t_k, t_k + T] the change of the GNSS velocity read tau later,
+
+    dV_k(tau) = v(t_k + T + tau) - v(t_k + tau),
+
+must equal A_k = the integral of R_b^n f^b + g over the window. The latency is the tau that
+makes the residuals e_k(tau) = dV_k(tau) - A_k smallest (least squares over the three axes).
+A slowly varying error of A (accelerometer bias, the AHRS attitude's slow error tilting
+gravity into the horizontal) is taken out first: each axis's residuals less their running
+mean over ``detrend_s``.
+
+The standard deviation is the block sandwich's (:func:`_block_sandwich_std`: the
+residuals may be correlated within ``BLOCK_WINDOWS`` windows), and ``RESOLUTION`` in
+quadrature. Not the least-squares formula sigma_e / sqrt(sum |de/dtau|^2), which takes the
+residuals as white and the accelerometer's noisy jerk as exact: that said 0.012 s on a
+gentle Aerosonde flight whose fit was 0.05 s off (and moved by 0.045 s with its first
+300 s left out); nor a jackknife, which fails for a minimiser (0.015 s on a flight with no
+signal at all); nor batch means of per-block minimisers, which a block without a clear
+minimum throws to the search's edge (0.07-0.10 s on calm flights fitted within 0.006 s).
+A log whose acceleration never changes (straight, calm, level) carries no latency
+information: the std is then large and :func:`fit_gnss_latency` says so.
+"""
+from __future__ import annotations
+
+import dataclasses
+import math
+
+import numpy as np
+
+from .samples import rotation_nb
+
+G = 9.80665  # m/s^2, standard gravity (a constant error of it is taken out with the detrending)
+# The parabola through three whole-sample shifts misplaces its vertex by up to this share
+# of a sample (the residual is not exactly quadratic in the shift): on 24 simulated flights
+# with latencies 0 to 0.32 s at 10 Hz the fit was within 0.007 s on 23 (0.022 s off on the
+# 24th, where the noise part was 0.017 s). Added to the noise part in quadrature.
+RESOLUTION = 0.1
+BLOCK_WINDOWS = 30  # windows per block of the std's sandwich (30 s with 1-s windows)
+SANDWICH_HALF = 3  # shifts each side of the best in the sandwich's parabolas
+
+
+class LatencyError(ValueError):
+    user_error = True
+
+
+@dataclasses.dataclass(frozen=True)
+class LatencyFit:
+    """latency_s, std_s: s; residual_rms: m/s, per axis and window, at the best whole-sample
+    shift; windows: how many; taus, rms: the searched latencies (s) and the residual RMS at
+    each (m/s), for a plot."""
+    latency_s: float
+    std_s: float
+    residual_rms: float
+    windows: int
+    taus: np.ndarray
+    rms: np.ndarray
+
+    def summary(self) -> str:
+        return (f"GNSS velocity latency {self.latency_s:.3f} +- {self.std_s:.3f} s "
+                f"(from {self.windows} windows of the log's own kinematics; residual {self.residual_rms:.3f} m/s)")
+
+
+def _running_mean(x: np.ndarray, n: int) -> np.ndarray:
+    """Centred running mean of each column over n rows (shorter at the ends), shape of x."""
+    if n <= 1 or x.shape[0] < 2:
+        return x.copy()
+    c = np.vstack([np.zeros((1, x.shape[1])), np.cumsum(x, axis=0)])
+    i = np.arange(x.shape[0])
+    lo, hi = np.clip(i - n // 2, 0, x.shape[0]), np.clip(i - n // 2 + n, 0, x.shape[0])
+    return (c[hi] - c[lo]) / (hi - lo)[:, None]
+
+
+def kinematic_acceleration(f_b: np.ndarray, euler: np.ndarray) -> np.ndarray:
+    """R_b^n f^b + (0, 0, g): the inertial acceleration in NED, m/s^2, shape (N, 3), of the
+    specific force f_b (N, 3; FRD, m/s^2) and the attitude euler (N, 3; roll, pitch, yaw, rad)."""
+    a = np.empty_like(f_b, dtype=float)
+    for k, (fb, e) in enumerate(zip(f_b, euler)):
+        a[k] = rotation_nb(*e).T @ fb
+    a[:, 2] += G
+    return a
+
+
+def _block_sandwich_std(taus: np.ndarray, sq: np.ndarray, tau: float, blocks: int) -> float:
+    """The standard deviation (s) of the least-squares latency ``tau`` by the block
+    (cluster-robust) sandwich. The windows are cut into ``blocks`` contiguous blocks b; each
+    block's MSE is fitted, by least squares over the ``2 SANDWICH_HALF + 1`` shifts round
+    the best, with a parabola in (tau_i - tau): slope s_b, curvature c_b, weight w_b (its
+    share of the windows). Its score is G_b = w_b s_b less its share of the whole's, the
+    whole's curvature H = sum 2 w_b c_b, and var = B / (B - 1) sum G_b^2 / H^2. The
+    residuals may be correlated within a block (the AHRS's slow error), not across. Wider
+    than three shifts on purpose: the MSE of pure noise has a local minimum somewhere, with
+    a curvature of its own at three shifts but none over seven. inf where H <= 0."""
+    best = int(np.argmin(sq.mean(axis=1)))
+    idx = np.arange(max(0, best - SANDWICH_HALF), min(taus.size, best + SANDWICH_HALF + 1))
+    d = taus[idx] - tau
+    design = np.column_stack([np.ones_like(d), d, d * d])
+    parts = np.array_split(np.arange(sq.shape[1]), blocks)
+    weights = np.array([p.size for p in parts]) / sq.shape[1]
+    coef = np.linalg.lstsq(design, np.column_stack([sq[idx][:, p].mean(axis=1) for p in parts]), rcond=None)[0]
+    scores = weights * coef[1]
+    scores -= weights * scores.sum()
+    curvature = float(np.sum(2.0 * weights * coef[2]))
+    if curvature <= 0.0:
+        return math.inf
+    return math.sqrt(blocks / (blocks - 1) * float(np.sum(scores ** 2))) / curvature
+
+
+def _vertex(taus: np.ndarray, mse: np.ndarray, search_s) -> float:
+    """The latency (s) at the vertex of the parabola through the smallest ``mse`` and its
+    two neighbours (``taus`` evenly spaced); LatencyError at the search's edge."""
+    k = int(np.argmin(mse))
+    if k < 1 or k > taus.size - 2:
+        raise LatencyError(f"the GNSS latency is outside the searched {search_s[0]:g} to {search_s[1]:g} s "
+                           f"(smallest residual at {taus[k]:g} s)")
+    h = taus[1] - taus[0]
+    y0, y1, y2 = mse[k - 1:k + 2]
+    curv = y0 - 2.0 * y1 + y2
+    return float(taus[k] + (0.5 * h * (y0 - y2) / curv if curv > 0.0 else 0.0))
+
+
+def fit_gnss_latency(t: np.ndarray, f_b: np.ndarray, euler: np.ndarray, v_ned: np.ndarray,
+                     window_s: float = 1.0, detrend_s: float = 30.0,
+                     search_s: tuple[float, float] = (-0.3, 1.0), max_std_s: float = 0.05) -> LatencyFit:
+    """The latency (s) by which the GNSS velocity v_ned (N, 3; NED, m/s) lags the specific
+    force f_b (N, 3; FRD) and attitude euler (N, 3; rad), all on the times t (N,; s,
+    increasing; an irregular log is first resampled onto its median step).
+
+    The velocity is shifted by whole samples m over ``search_s`` (the residual RMS at each
+    is ``LatencyFit.rms``), and the parabola through the best and its two neighbours gives
+    the fraction. Whole samples, not an interpolated velocity: the noise of
+    a velocity interpolated a fraction f between samples has (1 - f)^2 + f^2 of a sample's
+    variance, which pulls the smallest residual toward half-sample latencies (by 0.03 s at
+    10 Hz with 0.08 m/s GNSS noise). Raises LatencyError when the log is too short, when its
+    accelerations change too little to tell (std above ``max_std_s``) or when the best
+    shift is at the edge of the search."""
+    t = np.asarray(t, float)
+    f_b, euler, v_ned = (np.asarray(x, float) for x in (f_b, euler, v_ned))
+    span = t[-1] - t[0] if t.size else 0.0
+    if t.size < 3 or span < 20.0 * window_s + search_s[1] - search_s[0]:
+        raise LatencyError(f"the log is too short to measure the GNSS latency ({span:.0f} s)")
+    dt = float(np.median(np.diff(t)))
+    if not np.allclose(np.diff(t), dt, atol=1e-6 * dt):
+        grid = t[0] + dt * np.arange(int(math.floor(span / dt + 1e-9)) + 1)
+        resample = lambda x: np.column_stack([np.interp(grid, t, x[:, i]) for i in range(x.shape[1])])
+        euler = np.column_stack([resample(euler[:, :2]), np.interp(grid, t, np.unwrap(euler[:, 2]))])
+        f_b, v_ned, t = resample(f_b), resample(v_ned), grid
+    a = kinematic_acceleration(f_b, euler)
+    # the integral of a by trapezoids, so the window integrals are differences of it
+    a_int = np.vstack([np.zeros((1, 3)), np.cumsum(0.5 * (a[1:] + a[:-1]) * dt, axis=0)])
+    n = max(1, int(round(window_s / dt)))
+    shifts = np.arange(int(math.ceil(search_s[0] / dt - 1e-9)), int(math.floor(search_s[1] / dt + 1e-9)) + 1)
+    first = max(0, -shifts[0])
+    start = np.arange(first, t.size - n - max(0, shifts[-1]), n)  # sample index of each window's start
+    acc_change = a_int[start + n] - a_int[start]
+    n_detrend = max(1, int(round(detrend_s / (n * dt))))
+
+    def residuals(m: int) -> np.ndarray:
+        e = (v_ned[start + n + m] - v_ned[start + m]) - acc_change
+        return e - _running_mean(e, n_detrend)
+
+    # squared residual of each window (rows: shifts), so any set of windows' MSE is a mean
+    sq = np.array([np.sum(residuals(int(m)) ** 2, axis=1) for m in shifts])
+    mse = sq.mean(axis=1)
+    tau = _vertex(shifts * dt, mse, search_s)
+    std = math.hypot(_block_sandwich_std(shifts * dt, sq, tau, max(2, start.size // BLOCK_WINDOWS)),
+                     RESOLUTION * dt)
+    sigma2 = float(np.min(mse)) / 3.0  # per axis
+    fit = LatencyFit(tau, std, math.sqrt(sigma2), int(start.size), shifts * dt, np.sqrt(mse / 3.0))
+    if std > max_std_s:
+        raise LatencyError(f"the log's accelerations change too little to measure the GNSS latency: "
+                           f"{tau:.3f} +- {std:.3f} s from {start.size} windows, a standard deviation above "
+                           f"{max_std_s:g} s; fly turns or pitch changes, or set gnss_velocity_latency from "
+                           f"the receiver's datasheet")
+    return fit
