@@ -82,7 +82,10 @@ def _replay(launch, ros) -> dict:
            "alt": ros.node.create_publisher(Float64, "/mavros/global_position/rel_alt", q),
            "asp": ros.node.create_publisher(FluidPressure, "/mavros/imu/diff_pressure", q),
            "clock": ros.node.create_publisher(Clock, "/clock", 10)}
+    from diagnostic_msgs.msg import DiagnosticArray
+
     wind = ros.subscribe("airdata/wind", TwistWithCovarianceStamped, 500)
+    diag = ros.subscribe("/diagnostics", DiagnosticArray, 50)
     est = launch.run("airdata_estimator", "estimator_node", "--ros-args", "-p", "use_sim_time:=true",
                      "-p", "profile:=mavros", "-p", "imu_topic:=/mavros/imu/data_raw",
                      "-p", "attitude_topic:=/mavros/imu/data", "-p", "input_delay:=0.5", "-p", "max_age:=0.6")
@@ -140,7 +143,10 @@ def _replay(launch, ros) -> dict:
     print(f"ALFA: horizontal wind RMS difference to ArduPilot {rms:.2f} m/s after 60 s; mean estimate "
           f"{np.linalg.norm(mean_est):.2f} m/s, ArduPilot {np.linalg.norm(mean_ref):.2f} m/s, "
           f"direction difference {angle:.1f} deg")
-    _RESULT.update(running=running, n=len(wind), finite=bool(np.all(np.isfinite(w))), rms=rms, angle=angle)
+    latency = [s for d in diag for s in d.status if s.name == "airdata: gnss latency"]
+    print(f"ALFA: the node's GNSS latency check: {latency[-1].message if latency else 'none'}")
+    _RESULT.update(running=running, n=len(wind), finite=bool(np.all(np.isfinite(w))), rms=rms, angle=angle,
+                   latency=latency[-1] if latency else None)
     return _RESULT
 
 
@@ -153,3 +159,19 @@ def test_alfa_replay_through_mavros_profile(launch, ros):
 @pytest.mark.skipif(not ALFA.is_dir(), reason="../shared/data/alfa is not beside this checkout")
 def test_alfa_wind_direction_agrees_with_ardupilot(launch, ros):
     assert abs(_replay(launch, ros)["angle"]) < 45.0
+
+
+@pytest.mark.skipif(not ALFA.is_dir(), reason="../shared/data/alfa is not beside this checkout")
+def test_alfa_live_latency_check_finds_ardupilots_gnss_delay(launch, ros):
+    """The node's `default` config assumes no GNSS latency; its own samples of this flight
+    show the raw GNSS velocity late (0.137 +- 0.010 s on 2026-12-22; the message has no
+    vertical velocity, so this is the horizontal's: `estimate` on the imported log, whose
+    vertical velocity is the autopilot's fused one, says 0.107 overall and 0.138 for the
+    horizontal alone), so `/diagnostics` warns and names the value."""
+    from diagnostic_msgs.msg import DiagnosticStatus
+
+    status = _replay(launch, ros)["latency"]
+    values = {kv.key: kv.value for kv in status.values}
+    assert values["configured_s"] == "0.000" and values["measured_s"] != "-", status.message
+    assert abs(float(values["measured_s"]) - 0.1) < 0.05 and float(values["std_s"]) < 0.03, values
+    assert status.level == DiagnosticStatus.WARN and "set it to 0.1" in status.message, status.message

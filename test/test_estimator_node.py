@@ -110,6 +110,12 @@ def test_estimator_node_on_the_simulator(launch, ros):
     assert {"consistency", "threshold", "detections", "frozen_ratio"} <= set(pitot)
     assert 0.0 < float(pitot["slow_flight_scale"]) <= 1.0, pitot
     assert 0.0 <= float(pitot["innovation_ratio"]) < 7.0, pitot  # armed by then, healthy
+    # the live latency check (gnss_latency.LatencyMonitor): 120 s of samples in by 130 s, the
+    # simulator's GNSS without latency, as the default config says
+    latency = [s for s in diag[-1].status if s.name == "airdata: gnss latency"][0]
+    values = {kv.key: kv.value for kv in latency.values}
+    assert latency.level == DiagnosticStatus.OK and "agrees" in latency.message, latency.message
+    assert values["configured_s"] == "0.000" and abs(float(values["measured_s"])) < 0.03, values
     lasting = [s for s in diag[-1].status if s.name == "airdata: lasting gust"]
     assert lasting[0].message == "off" and lasting[0].level == DiagnosticStatus.OK  # default: gust_mean_tau 0
     cross = [s for s in diag[-1].status if s.name == "airdata: wind cross-check"]

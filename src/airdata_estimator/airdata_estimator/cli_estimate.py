@@ -9,8 +9,8 @@ the solver's columns ``EXTRA``.
 The GNSS velocity's latency is measured from the log's own kinematics on every run
 (``gnss_latency``) and printed beside the one used: the config's ``gnss_velocity_latency``,
 or ``--gnss-latency`` (a number of seconds, or ``auto``: the measured one). A config that
-the log contradicts (more than ``LATENCY_WARN_S`` and 3 standard deviations off) is
-warned about, since a latency 0.1 s off triples alpha_aero's error."""
+the log contradicts (``LatencyFit.contradicts``: more than 0.02 s and 3 standard deviations
+off) is warned about, since a latency 0.1 s off triples alpha_aero's error."""
 from __future__ import annotations
 
 import argparse
@@ -28,7 +28,6 @@ from .gnss_latency import LatencyError, fit_gnss_latency
 from .settings import load_settings
 
 EXTRA = ("valid", "solver_ok", "iterations", "solve_time_ms")
-LATENCY_WARN_S = 0.02  # s: a config's latency this far (and 3 std) from the log's is warned about
 
 
 def _latency_arg(text: str) -> str | float:
@@ -57,10 +56,9 @@ def gnss_latency_choice(flight, configured: float, requested: str | float | None
     used = configured if requested is None else requested
     source = "the config's" if requested is None else "--gnss-latency"
     line = f"{fit.summary()}; using {source} {used:.3f} s"
-    off = abs(used - fit.latency_s)
-    if off > max(LATENCY_WARN_S, 3.0 * fit.std_s):
-        line += (f". WARNING: {off:.3f} s off what the log says; a latency 0.1 s off triples alpha's "
-                 f"error: set gnss_velocity_latency or rerun with --gnss-latency auto")
+    if fit.contradicts(used):
+        line += (f". WARNING: {abs(used - fit.latency_s):.3f} s off what the log says; a latency 0.1 s off "
+                 f"triples alpha's error: set gnss_velocity_latency or rerun with --gnss-latency auto")
     return used, line
 
 

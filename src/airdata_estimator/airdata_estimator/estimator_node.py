@@ -45,7 +45,9 @@ Outputs: ``airdata/air_data`` (AirData, with variances, validity flags, pitot_fa
 margin), ``airdata/aero_coefficients``, ``airdata/status`` (EstimatorStatus, with the pitot
 monitor's state), ``airdata/wind`` (geometry_msgs/TwistWithCovarianceStamped, ENU velocity
 of the air mass, as mavros' wind_estimation), ``/diagnostics`` (1 Hz; an ``airdata: pitot``
-entry, ERROR while the pitot is judged faulty).
+entry, ERROR while the pitot is judged faulty; ``airdata: gnss latency``, WARN where the last
+10 minutes of samples show the GNSS velocity later or earlier than ``gnss_velocity_latency``
+says, ``gnss_latency.LatencyMonitor``).
 """
 from __future__ import annotations
 
@@ -79,6 +81,7 @@ except ImportError:
 from . import route_messages
 from .air_data import AirDataEstimator
 from .estimators import ESTIMATORS
+from .gnss_latency import LatencyMonitor
 from .ros_inputs import (SampleAssembler, airspeed_from_differential_pressure, covariance_ned_to_enu, enu_to_ned,
                          flu_to_frd, ned_to_enu, quaternion_enu_flu_to_euler_ned_frd)
 from .samples import rotation_nb
@@ -101,6 +104,14 @@ PROFILES = {
 
 class ParameterError(ValueError):
     user_error = True
+
+
+def _warn_status(name: str, hardware_id: str, warn: bool, message: str, **values: str) -> DiagnosticStatus:
+    """A /diagnostics entry that is WARN or OK, with its key-value pairs."""
+    s = DiagnosticStatus(name=name, hardware_id=hardware_id, message=message,
+                         level=DiagnosticStatus.WARN if warn else DiagnosticStatus.OK)
+    s.values = [KeyValue(key=k, value=v) for k, v in values.items()]
+    return s
 
 
 def _stamp(msg) -> float:
@@ -170,6 +181,7 @@ class EstimatorNode(Node):
         self.pitot_timeout = float(g("pitot_timeout"))
         self.assembler = SampleAssembler(max_age=float(g("max_age")), gnss_latency=settings.gnss_velocity_latency,
                                          pitot_timeout=self.pitot_timeout)
+        self.latency_monitor = LatencyMonitor(settings.gnss_velocity_latency)  # /diagnostics: gnss latency
         if self.input_delay < settings.gnss_velocity_latency:
             raise ParameterError(f"parameter 'input_delay' ({self.input_delay} s) must be at least the config's "
                                  f"gnss_velocity_latency ({settings.gnss_velocity_latency} s)")
@@ -260,7 +272,7 @@ class EstimatorNode(Node):
         t = _stamp(msg)
         f = flu_to_frd([msg.linear_acceleration.x, msg.linear_acceleration.y, msg.linear_acceleration.z])
         w = flu_to_frd([msg.angular_velocity.x, msg.angular_velocity.y, msg.angular_velocity.z])
-        self._add("imu", t, (f[2], w[1]))
+        self._add("imu", t, (f[0], f[1], f[2], w[1]))
         if self.cfg["attitude_type"] == "imu" and self.cfg["attitude_topic"] == self.cfg["imu_topic"]:
             self._on_imu_attitude(msg)
 
@@ -383,6 +395,8 @@ class EstimatorNode(Node):
                                                                f"input {', '.join(missing)}"))
             else:
                 samples.append(sample)
+                self.latency_monitor.add(sample.t, self.assembler.specific_force(sample.t), sample.euler,
+                                         sample.v_ned)
         if not samples and not input_driven:
             self._busy.release()  # the timer's times stay pending: an input may only be late
             return
@@ -558,23 +572,26 @@ class EstimatorNode(Node):
                     KeyValue(key="slow_flight_scale", value=f"{m.slow_flight_scale:.2f}"),  # pitot_fault_airspeed_power
                     KeyValue(key="innovation_ratio", value=f"{m.innovation_ratio:.2f}")]  # pitot_innovation_sigmas
         arr.status.append(s)
-        widening, message = self.estimator.cross_check_status()
-        s = DiagnosticStatus(name="airdata: wind cross-check", hardware_id=self.estimator.name)
-        s.level, s.message = (DiagnosticStatus.WARN if widening else DiagnosticStatus.OK), message
         fit = self.estimator.circle_fit
-        s.values = [KeyValue(key="distance_mps", value=f"{self.estimator.cross_check_distance:.2f}"),
-                    KeyValue(key="fit_time_s", value=f"{fit.t:.1f}" if fit else "-"),
-                    KeyValue(key="fit_gamma", value=f"{fit.gamma:.4f}" if fit else "-")]
-        arr.status.append(s)
-        warn, message = self.estimator.lasting_gust_status()
-        s = DiagnosticStatus(name="airdata: lasting gust", hardware_id=self.estimator.name)
-        s.level, s.message = (DiagnosticStatus.WARN if warn else DiagnosticStatus.OK), message
+        arr.status.append(_warn_status("airdata: wind cross-check", self.estimator.name,
+                                       *self.estimator.cross_check_status(),
+                                       distance_mps=f"{self.estimator.cross_check_distance:.2f}",
+                                       fit_time_s=f"{fit.t:.1f}" if fit else "-",
+                                       fit_gamma=f"{fit.gamma:.4f}" if fit else "-"))
+        self.latency_monitor.update()  # a refit every 30 s: about 20 ms on 600 s of samples
+        lat = self.latency_monitor.fit
+        arr.status.append(_warn_status("airdata: gnss latency", self.cfg.get("gnss_velocity_topic", ""),
+                                       *self.latency_monitor.status(),
+                                       configured_s=f"{self.latency_monitor.configured_s:.3f}",
+                                       measured_s=f"{lat.latency_s:.3f}" if lat else "-",
+                                       std_s=f"{lat.std_s:.3f}" if lat else "-"))
         d_va, d_alpha_aero, d_alpha_wind = self.estimator.lasting
-        s.values = [KeyValue(key="airspeed_mps", value=f"{d_va:.3f}"),
-                    KeyValue(key="alpha_aero_deg", value=f"{math.degrees(d_alpha_aero):.3f}"),
-                    KeyValue(key="alpha_wind_deg", value=f"{math.degrees(d_alpha_wind):.3f}"),
-                    KeyValue(key="lift_drift", value=f"{self.estimator.lift_drift:.2f}")]
-        arr.status.append(s)
+        arr.status.append(_warn_status("airdata: lasting gust", self.estimator.name,
+                                       *self.estimator.lasting_gust_status(),
+                                       airspeed_mps=f"{d_va:.3f}",
+                                       alpha_aero_deg=f"{math.degrees(d_alpha_aero):.3f}",
+                                       alpha_wind_deg=f"{math.degrees(d_alpha_wind):.3f}",
+                                       lift_drift=f"{self.estimator.lift_drift:.2f}"))
         self.pub_diag.publish(arr)
 
     def make_executor(self):

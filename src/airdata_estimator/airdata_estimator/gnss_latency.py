@@ -34,12 +34,12 @@ information: the std is then large and :func:`fit_gnss_latency` says so.
 """
 from __future__ import annotations
 
+import collections
 import dataclasses
 import math
 
 import numpy as np
 
-from .samples import rotation_nb
 
 G = 9.80665  # m/s^2, standard gravity (a constant error of it is taken out with the detrending)
 # The parabola through three whole-sample shifts misplaces its vertex by up to this share
@@ -49,6 +49,9 @@ G = 9.80665  # m/s^2, standard gravity (a constant error of it is taken out with
 RESOLUTION = 0.1
 BLOCK_WINDOWS = 30  # windows per block of the std's sandwich (30 s with 1-s windows)
 SANDWICH_HALF = 3  # shifts each side of the best in the sandwich's parabolas
+# s: a latency this far (and 3 std) from the measured is warned about; 0.05 s off made
+# alpha_aero's error 0.59 deg instead of 0.32 on the paper's mission (README "GNSS latency")
+CONTRADICTS_S = 0.02
 
 
 class LatencyError(ValueError):
@@ -71,6 +74,11 @@ class LatencyFit:
         return (f"GNSS velocity latency {self.latency_s:.3f} +- {self.std_s:.3f} s "
                 f"(from {self.windows} windows of the log's own kinematics; residual {self.residual_rms:.3f} m/s)")
 
+    def contradicts(self, latency_s: float) -> bool:
+        """Whether a latency (s; a config's) is more than ``CONTRADICTS_S`` and 3 standard
+        deviations from this one: what ``estimate`` and the node warn about."""
+        return abs(latency_s - self.latency_s) > max(CONTRADICTS_S, 3.0 * self.std_s)
+
 
 def _running_mean(x: np.ndarray, n: int) -> np.ndarray:
     """Centred running mean of each column over n rows (shorter at the ends), shape of x."""
@@ -84,12 +92,17 @@ def _running_mean(x: np.ndarray, n: int) -> np.ndarray:
 
 def kinematic_acceleration(f_b: np.ndarray, euler: np.ndarray) -> np.ndarray:
     """R_b^n f^b + (0, 0, g): the inertial acceleration in NED, m/s^2, shape (N, 3), of the
-    specific force f_b (N, 3; FRD, m/s^2) and the attitude euler (N, 3; roll, pitch, yaw, rad)."""
-    a = np.empty_like(f_b, dtype=float)
-    for k, (fb, e) in enumerate(zip(f_b, euler)):
-        a[k] = rotation_nb(*e).T @ fb
-    a[:, 2] += G
-    return a
+    specific force f_b (N, 3; FRD, m/s^2) and the attitude euler (N, 3; roll, pitch, yaw, rad;
+    ZYX, R_b^n the transpose of ``samples.rotation_nb``)."""
+    cf, sf = np.cos(euler[:, 0]), np.sin(euler[:, 0])
+    ct, st = np.cos(euler[:, 1]), np.sin(euler[:, 1])
+    cp, sp = np.cos(euler[:, 2]), np.sin(euler[:, 2])
+    fx, fy, fz = f_b[:, 0], f_b[:, 1], f_b[:, 2]
+    return np.column_stack([
+        ct * cp * fx + (sf * st * cp - cf * sp) * fy + (cf * st * cp + sf * sp) * fz,
+        ct * sp * fx + (sf * st * sp + cf * cp) * fy + (cf * st * sp - sf * cp) * fz,
+        -st * fx + sf * ct * fy + cf * ct * fz + G,
+    ])
 
 
 def _block_sandwich_std(taus: np.ndarray, sq: np.ndarray, tau: float, blocks: int) -> float:
@@ -184,3 +197,55 @@ def fit_gnss_latency(t: np.ndarray, f_b: np.ndarray, euler: np.ndarray, v_ned: n
                            f"{max_std_s:g} s; fly turns or pitch changes, or set gnss_velocity_latency from "
                            f"the receiver's datasheet")
     return fit
+
+
+class LatencyMonitor:
+    """The live node's check of its configured latency (``/diagnostics``): the samples it
+    forms, whose GNSS velocity is already read ``configured_s`` later, over the last
+    ``span_s``, refitted every ``every_s`` once ``min_span_s`` are in. What it measures there
+    is what the configured latency leaves; ``fit`` holds the total (configured + that). A
+    gap of more than ``max_gap_s`` between samples (a reset, a dropout) starts afresh."""
+
+    def __init__(self, configured_s: float, span_s: float = 600.0, every_s: float = 30.0,
+                 min_span_s: float = 120.0, max_gap_s: float = 1.0):
+        self.configured_s = configured_s
+        self.span_s, self.every_s, self.min_span_s, self.max_gap_s = span_s, every_s, min_span_s, max_gap_s
+        self._rows: collections.deque = collections.deque()  # (t, f_b (3), euler (3), v_ned (3))
+        self._fitted_at = -math.inf
+        self.fit: LatencyFit | None = None
+        self.reason = f"not measured yet (needs {min_span_s:g} s of flight)"
+
+    def add(self, t: float, f_b, euler, v_ned) -> None:
+        """One sample: t (s), specific force (FRD), attitude (rad), GNSS velocity (NED) as paired."""
+        if self._rows and t - self._rows[-1][0] > self.max_gap_s:
+            self._rows.clear()
+        self._rows.append((t, *f_b, *euler, *v_ned))
+        while self._rows and self._rows[0][0] < t - self.span_s:
+            self._rows.popleft()
+
+    def update(self) -> None:
+        """Refit when due (``every_s`` since the last, ``min_span_s`` of samples in)."""
+        if not self._rows:
+            return
+        t_end = self._rows[-1][0]
+        if t_end - self._rows[0][0] < self.min_span_s or t_end - self._fitted_at < self.every_s:
+            return
+        self._fitted_at = t_end
+        rows = np.array(self._rows)
+        try:
+            left = fit_gnss_latency(rows[:, 0], rows[:, 1:4], rows[:, 4:7], rows[:, 7:10])
+        except LatencyError as exc:
+            self.fit, self.reason = None, str(exc)
+            return
+        self.fit = dataclasses.replace(left, latency_s=self.configured_s + left.latency_s,
+                                       taus=self.configured_s + left.taus)
+        self.reason = ""
+
+    def status(self) -> tuple[bool, str]:
+        """(warn, message): warn where the measured latency contradicts the configured one."""
+        if self.fit is None:
+            return False, self.reason
+        if self.fit.contradicts(self.configured_s):
+            return True, (f"{self.fit.summary()}; gnss_velocity_latency is {self.configured_s:.3f} s: "
+                          f"set it to {max(self.fit.latency_s, 0.0):.2f}")
+        return False, f"{self.fit.summary()}; gnss_velocity_latency {self.configured_s:.3f} s agrees"

@@ -152,12 +152,17 @@ class SampleAssembler:
         self.pitot_timeout = pitot_timeout  # s without pitot messages before the pitot counts as gone
         self._first_t: float | None = None  # the first sample time asked for
         self.buffers = {
-            "imu": InputBuffer(2, max_age=max_age),  # (f_z FRD, q FRD)
+            "imu": InputBuffer(4, max_age=max_age),  # (f_x, f_y, f_z, q), FRD
             "attitude": InputBuffer(3, angles=(0, 1, 2), max_age=max_age),  # roll, pitch, yaw (NED/FRD)
             "gnss_velocity": InputBuffer(3, max_age=max_age),  # NED
             "pitot": InputBuffer(1, max_age=max_age),  # u_r^m
             "altitude": InputBuffer(1, max_age=max_age),  # h
         }
+
+    def specific_force(self, t: float) -> np.ndarray | None:
+        """The specific force (FRD, m/s^2, shape (3,)) at t, as ``sample(t)`` takes f_z."""
+        imu = self.buffers["imu"].at(t)
+        return None if imu is None else np.asarray(imu[:3], dtype=float)
 
     def _pitot_gone(self, t: float) -> bool:
         """No pitot message for ``pitot_timeout`` s before t (or since the first sample time)."""
@@ -210,5 +215,5 @@ class SampleAssembler:
             return None, missing
         imu, att, vel = values["imu"], values["attitude"], values["gnss_velocity"]
         pitot = math.nan if values["pitot"] is None else float(values["pitot"][0])
-        return Sample(t, float(imu[0]), float(imu[1]), tuple(vel), tuple(att), pitot,
+        return Sample(t, float(imu[2]), float(imu[3]), tuple(vel), tuple(att), pitot,
                       float(values["altitude"][0])), missing

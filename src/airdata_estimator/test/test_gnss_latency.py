@@ -7,7 +7,7 @@ import math
 import numpy as np
 import pytest
 
-from airdata_estimator.gnss_latency import G, LatencyError, fit_gnss_latency, kinematic_acceleration
+from airdata_estimator.gnss_latency import G, LatencyError, LatencyMonitor, fit_gnss_latency, kinematic_acceleration
 from airdata_estimator.samples import rotation_nb
 
 V = 18.0  # m/s
@@ -85,3 +85,34 @@ def test_short_logs_and_latencies_beyond_the_search_are_refused():
         fit_gnss_latency(*flight(0.1, duration=15.0))
     with pytest.raises(LatencyError, match="outside the searched"):
         fit_gnss_latency(*flight(1.5))
+
+
+def test_the_monitor_measures_what_the_configured_latency_leaves_and_warns():
+    """The node's samples pair each velocity with the inputs ``configured`` s earlier: a
+    receiver 0.3 s late under a config of 0.1 s leaves 0.2 s, which the monitor adds back."""
+    t, f_b, euler, v = flight(0.3, duration=200.0)
+    for configured, shift in ((0.1, 1), (0.3, 3)):  # whole samples at 10 Hz
+        monitor = LatencyMonitor(configured_s=configured, min_span_s=120.0, every_s=30.0)
+        for k in range(t.size - shift):
+            monitor.add(t[k], f_b[k], euler[k], v[k + shift])
+            if k == 1000:  # 100 s: too little yet
+                monitor.update()
+                assert monitor.fit is None and monitor.status() == (False, "not measured yet (needs 120 s of flight)")
+        monitor.update()
+        warn, message = monitor.status()
+        assert abs(monitor.fit.latency_s - 0.3) < 0.015
+        if configured == 0.1:
+            assert warn and "gnss_velocity_latency is 0.100 s: set it to 0.30" in message
+        else:
+            assert not warn and "gnss_velocity_latency 0.300 s agrees" in message
+
+
+def test_the_monitor_starts_afresh_after_a_gap():
+    """A gap of 2 s (a reset, a dropout) drops what came before: 148 s are left of 200."""
+    t, f_b, euler, v = flight(0.0, duration=200.0)
+    monitor = LatencyMonitor(configured_s=0.0)
+    for k in range(t.size):
+        if not 500 <= k < 520:
+            monitor.add(t[k], f_b[k], euler[k], v[k])
+    monitor.update()
+    assert monitor.fit is not None and monitor.fit.windows < 150

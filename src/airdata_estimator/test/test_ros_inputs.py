@@ -68,7 +68,7 @@ def test_sample_needs_every_role():
     sample, missing = a.sample(0.0)
     assert sample is None and set(missing) == {"imu", "attitude", "gnss_velocity", "pitot", "altitude"}
     for t in (0.0, 0.1):
-        a.buffers["imu"].add(t, (-9.8, 0.01))
+        a.buffers["imu"].add(t, (0.0, 0.0, -9.8, 0.01))
         a.buffers["attitude"].add(t, (0.0, 0.05, 1.0))
         a.buffers["gnss_velocity"].add(t, (10.0, 5.0, 0.0))
         a.buffers["pitot"].add(t, (17.0,))
@@ -84,7 +84,7 @@ def test_a_pitot_gone_for_the_timeout_forms_samples_without_it():
     a = SampleAssembler(pitot_timeout=2.0)
     for k in range(40):
         t = 0.1 * k
-        a.buffers["imu"].add(t, (-9.8, 0.0))
+        a.buffers["imu"].add(t, (0.0, 0.0, -9.8, 0.0))
         a.buffers["attitude"].add(t, (0.0, 0.0, 0.0))
         a.buffers["gnss_velocity"].add(t, (18.0, 0.0, 0.0))
         a.buffers["altitude"].add(t, (100.0,))
@@ -97,7 +97,7 @@ def test_a_pitot_gone_for_the_timeout_forms_samples_without_it():
     b = SampleAssembler(pitot_timeout=2.0)  # never a pitot message
     for k in range(40):
         t = 0.1 * k
-        for role, v in (("imu", (-9.8, 0.0)), ("attitude", (0.0, 0.0, 0.0)), ("gnss_velocity", (18.0, 0.0, 0.0)),
+        for role, v in (("imu", (0.0, 0.0, -9.8, 0.0)), ("attitude", (0.0, 0.0, 0.0)), ("gnss_velocity", (18.0, 0.0, 0.0)),
                         ("altitude", (100.0,))):
             b.buffers[role].add(t, v)
     assert b.sample(1.0)[0] is None and b.sample(2.5)[0] is None  # 1.5 s since the first sample time
@@ -108,7 +108,7 @@ def test_ready_when_every_role_has_reached_the_sample_time():
     """``ready(t)``: the node may run t on its last input; GNSS must reach t + latency; a gone
     pitot does not hold a sample up, a late one does."""
     a = SampleAssembler(gnss_latency=0.1, pitot_timeout=2.0)
-    inputs = {"imu": (-9.8, 0.0), "attitude": (0.0, 0.0, 0.0), "gnss_velocity": (18.0, 0.0, 0.0),
+    inputs = {"imu": (0.0, 0.0, -9.8, 0.0), "attitude": (0.0, 0.0, 0.0), "gnss_velocity": (18.0, 0.0, 0.0),
               "altitude": (100.0,), "pitot": (18.0,)}
     for role in inputs:
         a.buffers[role].add(1.0, inputs[role])
@@ -130,7 +130,7 @@ def test_first_time_is_the_first_grid_time_every_role_reaches():
     """The node's grid starts at the earliest multiple of the period at which every role has a
     message at or before it (GNSS: its stamp less the latency); None while a role is silent."""
     a = SampleAssembler(gnss_latency=0.1)
-    inputs = {"imu": (-9.8, 0.0), "attitude": (0.0, 0.0, 0.0), "gnss_velocity": (18.0, 0.0, 0.0),
+    inputs = {"imu": (0.0, 0.0, -9.8, 0.0), "attitude": (0.0, 0.0, 0.0), "gnss_velocity": (18.0, 0.0, 0.0),
               "altitude": (100.0,), "pitot": (18.0,)}
     firsts = {"imu": 12.21, "attitude": 12.25, "gnss_velocity": 12.4, "altitude": 12.0}
     for role, t in firsts.items():

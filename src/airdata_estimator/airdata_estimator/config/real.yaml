@@ -20,7 +20,7 @@
 #    i.e. gamma known; a real pitot reads 10-20 % off);
 #  - gnss_velocity_latency 0.1 s (the receiver's): without it the 0.1 s lag of the vertical
 #    velocity halves K*C_Lalpha (0.27 instead of 0.49-0.55 on seed 1); the ALFA flight's own
-#    kinematics say 0.107 +- 0.014 s (gnss_latency.py). `airdata estimate` prints what a log
+#    kinematics say 0.107 +- 0.014 s (gnss_latency.py; its horizontal velocity alone 0.138). `airdata estimate` prints what a log
 #    says and warns where this is off; --gnss-latency auto uses it (README "GNSS latency");
 #  - turbulence_mean_tau 60 s (mhe.py) until 2026-12-18, then the pitot's log-Jacobian instead
 #    (gamma_jacobian_weight, below): turbulence has zero mean; without either, in W6 = 6 m/s
