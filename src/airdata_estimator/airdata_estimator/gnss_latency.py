@@ -145,7 +145,7 @@ def _vertex(taus: np.ndarray, mse: np.ndarray, search_s) -> float:
 
 def fit_gnss_latency(t: np.ndarray, f_b: np.ndarray, euler: np.ndarray, v_ned: np.ndarray,
                      window_s: float = 1.0, detrend_s: float = 30.0,
-                     search_s: tuple[float, float] = (-0.3, 1.0), max_std_s: float = 0.05) -> LatencyFit:
+                     search_s: tuple[float, float] = (-0.3, 1.0), max_std_s: float = 0.03) -> LatencyFit:
     """The latency (s) by which the GNSS velocity v_ned (N, 3; NED, m/s) lags the specific
     force f_b (N, 3; FRD) and attitude euler (N, 3; rad), all on the times t (N,; s,
     increasing; an irregular log is first resampled onto its median step).
@@ -157,7 +157,14 @@ def fit_gnss_latency(t: np.ndarray, f_b: np.ndarray, euler: np.ndarray, v_ned: n
     variance, which pulls the smallest residual toward half-sample latencies (by 0.03 s at
     10 Hz with 0.08 m/s GNSS noise). Raises LatencyError when the log is too short, when its
     accelerations change too little to tell (std above ``max_std_s``) or when the best
-    shift is at the edge of the search."""
+    shift is at the edge of the search. ``max_std_s`` 0.03 s: a 1 Hz receiver interpolated
+    into a 10 Hz log was fitted 0.095 s off with a std of 0.044 s (accepted at 0.05); every
+    10, 5 and 2 Hz flight tried had at most 0.023 s.
+
+    A receiver slower than the log: interpolated between its samples, the fit is its latency
+    (5 and 2 Hz within 0.013 s on four flights); held (zero-order), its latency plus about
+    half its period less half a log step, the held velocity's mean lag (5 Hz: +0.03 to
+    +0.09 s), which is what the estimator then pairs with; at 2 Hz held, refused."""
     t = np.asarray(t, float)
     f_b, euler, v_ned = (np.asarray(x, float) for x in (f_b, euler, v_ned))
     span = t[-1] - t[0] if t.size else 0.0
