@@ -98,6 +98,15 @@ def test_simulator_and_estimator_bad_input(args, message):
     assert len(lines) == 1 and message in lines[0], result.stderr
 
 
+def test_a_reader_that_leaves_is_not_a_traceback():
+    """`./airdata trim --json | head -c 1`: the pipe closes before the output is written."""
+    p = subprocess.Popen([str(ROOT / "airdata"), "trim", "--airframe", "x8", "--airspeed", "18", "--json"],
+                         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    p.stdout.close()  # before the command has started (its imports take a second)
+    err = p.stderr.read()
+    assert p.wait(timeout=120) == 141 and "Traceback" not in err, err
+
+
 def test_trim_json_keys():
     import json
     result = airdata("trim", "--airframe", "x8", "--airspeed", "18", "--json")

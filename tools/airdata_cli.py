@@ -106,6 +106,9 @@ def main(argv: list[str]) -> int:
     except KeyboardInterrupt:
         sys.stderr.write("airdata: interrupted\n")
         return 130
+    except BrokenPipeError:  # the reader of stdout left (`| head`): stop without a traceback
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())  # Python's docs: the exit's flush
+        return 141  # as a shell reports SIGPIPE (128 + 13)
     except Exception as exc:  # one line for bad user input, a traceback for our bugs
         if getattr(exc, "user_error", False):
             sys.stderr.write(f"airdata {args.command}: error: {exc}\n")
