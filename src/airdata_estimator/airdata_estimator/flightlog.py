@@ -114,8 +114,8 @@ def read_kinematics(path: pathlib.Path | str) -> tuple[np.ndarray, np.ndarray, n
     (N, 3; roll, pitch, yaw, rad) and GNSS velocity (N, 3; NED, m/s), as logged (no
     latency shift, no resampling): what ``gnss_latency.fit_gnss_latency`` takes."""
     cols, _, _ = _usable_rows(*read_columns(path))
-    stack = lambda names: np.column_stack([cols[c] for c in names])
-    return cols["t"], stack(("fx", "fy", "fz")), stack(("roll", "pitch", "yaw")), stack(("vn", "ve", "vd"))
+    return (cols["t"], *(np.column_stack([cols[c] for c in names])
+                         for names in (("fx", "fy", "fz"), ("roll", "pitch", "yaw"), ("vn", "ve", "vd"))))
 
 
 def read_flight_log(path: pathlib.Path | str, rate: float = 10.0, max_gap: float = 0.5,

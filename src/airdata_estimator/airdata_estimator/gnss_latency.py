@@ -173,9 +173,10 @@ def fit_gnss_latency(t: np.ndarray, f_b: np.ndarray, euler: np.ndarray, v_ned: n
     dt = float(np.median(np.diff(t)))
     if not np.allclose(np.diff(t), dt, atol=1e-6 * dt):
         grid = t[0] + dt * np.arange(int(math.floor(span / dt + 1e-9)) + 1)
-        resample = lambda x: np.column_stack([np.interp(grid, t, x[:, i]) for i in range(x.shape[1])])
-        euler = np.column_stack([resample(euler[:, :2]), np.interp(grid, t, np.unwrap(euler[:, 2]))])
-        f_b, v_ned, t = resample(f_b), resample(v_ned), grid
+        euler = np.column_stack([euler[:, :2], np.unwrap(euler[:, 2])])
+        f_b, euler, v_ned = (np.column_stack([np.interp(grid, t, x[:, i]) for i in range(3)])
+                             for x in (f_b, euler, v_ned))
+        t = grid
     a = kinematic_acceleration(f_b, euler)
     # the integral of a by trapezoids, so the window integrals are differences of it
     a_int = np.vstack([np.zeros((1, 3)), np.cumsum(0.5 * (a[1:] + a[:-1]) * dt, axis=0)])
