@@ -174,4 +174,4 @@ def test_alfa_live_latency_check_finds_ardupilots_gnss_delay(launch, ros):
     values = {kv.key: kv.value for kv in status.values}
     assert values["configured_s"] == "0.000" and values["measured_s"] != "-", status.message
     assert abs(float(values["measured_s"]) - 0.1) < 0.05 and float(values["std_s"]) < 0.03, values
-    assert status.level == DiagnosticStatus.WARN and "set it to 0.1" in status.message, status.message
+    assert status.level == DiagnosticStatus.WARN and "set gnss_velocity_latency to 0.1" in status.message, status.message

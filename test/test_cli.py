@@ -87,7 +87,7 @@ def test_simulate_writes_the_canonical_log(short_flight):
     (("trim", "--airframe", "x8", "--airspeed", "18", "--flight-path-angle", "0.5"), "x8 cannot fly 18.0 m/s at gamma 0.5 rad"),
     (("estimate", "/nonexistent.csv", "--out", "/tmp/e.csv"), "cannot read /nonexistent.csv"),
     (("estimate", "/nonexistent.csv", "--gnss-latency", "soon", "--out", "/tmp/e.csv"),
-     "--gnss-latency: expects 'auto' or seconds, not 'soon'"),
+     "--gnss-latency: expects 'auto', seconds or H,V seconds, not 'soon'"),
     (("estimate", "/nonexistent.csv", "--gnss-latency", "2", "--out", "/tmp/e.csv"),
      "--gnss-latency: must be in [0, 1] s, not 2"),
 ])
@@ -251,10 +251,13 @@ def test_real_flight_import_estimate_and_compare_with_ardupilot(tmp_path):
     assert airdata("import", "alfa", str(ALFA), "--out", str(flight)).returncode == 0
     r = airdata("estimate", str(flight), "--config", "real", "--out", str(est))
     assert r.returncode == 0 and "0 resets to the prior" in r.stdout, r.stderr
-    # the log's own kinematics put ArduPilot's GNSS velocity 0.107 +- 0.014 s late: real's 0.1 s
+    # the log's own kinematics: its raw GNSS horizontal velocity 0.138 +- 0.010 s late, its vertical
+    # velocity (the autopilot's fused one; the raw message has none) 0.001 +- 0.017 s: real's 0.1 s
+    # for both is warned about (README "GNSS latency")
     import re
-    latency = re.search(r"GNSS velocity latency (-?[\d.]+) \+- ([\d.]+) s", r.stdout)
-    assert latency and abs(float(latency.group(1)) - 0.1) < 0.05 and "WARNING" not in r.stdout, r.stdout
+    split = re.search(r"the horizontal and the vertical velocity disagree: (-?[\d.]+) \+- [\d.]+ and "
+                      r"(-?[\d.]+) \+- [\d.]+ s; using the config's 0.100 s. WARNING", r.stdout)
+    assert split and abs(float(split.group(1)) - 0.14) < 0.03 and abs(float(split.group(2))) < 0.04, r.stdout
     r = airdata("compare", str(est), "--reference", str(flight), "--json", str(out), "--plots", str(tmp_path / "p"))
     assert r.returncode == 0, r.stderr
     c = json.loads(out.read_text())

@@ -7,10 +7,12 @@ alpha_valid, airspeed_valid), then
 the solver's columns ``EXTRA``.
 
 The GNSS velocity's latency is measured from the log's own kinematics on every run
-(``gnss_latency``) and printed beside the one used: the config's ``gnss_velocity_latency``,
-or ``--gnss-latency`` (a number of seconds, or ``auto``: the measured one). A config that
-the log contradicts (``LatencyFit.contradicts``: more than 0.02 s and 3 standard deviations
-off) is warned about, since a latency 0.1 s off triples alpha_aero's error."""
+(``gnss_latency.fit_gnss_latencies``: all three axes, and the horizontal and the vertical
+apart) and printed beside the one used: the config's (``Settings.gnss_latencies``), or
+``--gnss-latency`` (seconds, ``H,V`` seconds, or ``auto``: the measured ones). A config that
+the log contradicts (more than 0.02 s and 3 standard deviations off, or a vertical velocity
+whose latency is not the horizontal's) is warned about, since a latency 0.1 s off triples
+alpha_aero's error."""
 from __future__ import annotations
 
 import argparse
@@ -24,41 +26,52 @@ import numpy as np
 from .air_data import ALL_COLUMNS, AirDataEstimator
 from .estimators import ESTIMATORS
 from .flightlog import FlightLogError, read_flight_log, read_kinematics
-from .gnss_latency import LatencyError, fit_gnss_latency
+from .gnss_latency import CONTRADICTS_S, fit_gnss_latencies
 from .settings import load_settings
 
 EXTRA = ("valid", "solver_ok", "iterations", "solve_time_ms")
 
 
-def _latency_arg(text: str) -> str | float:
+def _latency_arg(text: str) -> str | tuple[float, float]:
+    """'auto', 'S' (both) or 'H,V' (horizontal, vertical), s, each in [0, 1]."""
     if text == "auto":
         return text
     try:
-        value = float(text)
+        values = tuple(float(v) for v in text.split(","))
     except ValueError:
-        raise argparse.ArgumentTypeError(f"expects 'auto' or seconds, not '{text}'") from None
-    if not 0.0 <= value <= 1.0:
+        raise argparse.ArgumentTypeError(f"expects 'auto', seconds or H,V seconds, not '{text}'") from None
+    if len(values) not in (1, 2):
+        raise argparse.ArgumentTypeError(f"expects 'auto', seconds or H,V seconds, not '{text}'")
+    if not all(0.0 <= v <= 1.0 for v in values):
         raise argparse.ArgumentTypeError(f"must be in [0, 1] s, not {text}")
-    return value
+    return (values[0], values[-1])
 
 
-def gnss_latency_choice(flight, configured: float, requested: str | float | None) -> tuple[float, str]:
-    """The GNSS latency (s) to use and a line saying what the log's kinematics measured."""
-    try:
-        fit = fit_gnss_latency(*read_kinematics(flight))
-    except LatencyError as exc:
-        if requested == "auto":
-            raise FlightLogError(f"{flight}: --gnss-latency auto: {exc}") from None
-        return (configured if requested is None else requested), f"not measured: {exc}"
+def _pair(latencies: tuple[float, float]) -> str:
+    h, v = latencies
+    return f"{h:.3f} s" if h == v else f"{h:.3f} s horizontal, {v:.3f} s vertical"
+
+
+def gnss_latency_choice(flight, configured: tuple[float, float],
+                        requested: str | tuple[float, float] | None) -> tuple[tuple[float, float], str]:
+    """The (horizontal, vertical) GNSS latency (s) to use, and a line saying what the log's
+    kinematics measured (``gnss_latency.fit_gnss_latencies``)."""
+    fits = fit_gnss_latencies(*read_kinematics(flight))
+    measured = fits.latencies()
     if requested == "auto":
-        used = min(max(fit.latency_s, 0.0), 1.0)
-        return used, f"{fit.summary()}; using {used:.3f} s (--gnss-latency auto)"
+        if measured is None:
+            raise FlightLogError(f"{flight}: --gnss-latency auto: {fits.reason}")
+        return measured, f"{fits.summary()}; using {_pair(measured)} (--gnss-latency auto)"
     used = configured if requested is None else requested
     source = "the config's" if requested is None else "--gnss-latency"
-    line = f"{fit.summary()}; using {source} {used:.3f} s"
-    if fit.contradicts(used):
-        line += (f". WARNING: {abs(used - fit.latency_s):.3f} s off what the log says; a latency 0.1 s off "
-                 f"triples alpha's error: set gnss_velocity_latency or rerun with --gnss-latency auto")
+    line = f"{fits.summary()}; using {source} {_pair(used)}"
+    if measured is not None:
+        stds = (fits.horizontal.std_s, fits.vertical.std_s) if fits.split else (fits.all.std_s,) * 2
+        offs = [abs(u - m) for u, m, sd in zip(used, measured, stds) if abs(u - m) > max(CONTRADICTS_S, 3.0 * sd)]
+        if offs:
+            line += (f". WARNING: {max(offs):.3f} s off what the log says ({_pair(measured)}); a latency 0.1 s "
+                     f"off triples alpha's error: set gnss_velocity_latency (and gnss_vertical_velocity_latency) "
+                     f"or rerun with --gnss-latency auto")
     return used, line
 
 
@@ -68,9 +81,10 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--window", type=int, help="MHE window L (intervals; default from the config)")
     parser.add_argument("--config", default="default",
                         help="estimator settings: a preset (default, paper, real) or a YAML path")
-    parser.add_argument("--gnss-latency", type=_latency_arg, metavar="auto|S",
-                        help="GNSS velocity latency, s, in place of the config's gnss_velocity_latency; "
-                             "auto: the one measured from the log's own kinematics")
+    parser.add_argument("--gnss-latency", type=_latency_arg, metavar="auto|S|H,V",
+                        help="GNSS velocity latency, s (H,V: horizontal and vertical apart), in place of the "
+                             "config's; auto: the one measured from the log's own kinematics (apart where the "
+                             "horizontal and the vertical velocity disagree)")
     parser.add_argument("--out", required=True, help="estimate CSV to write")
 
 
@@ -81,12 +95,12 @@ def main(args: argparse.Namespace) -> int:
     out = pathlib.Path(args.out)
     if not out.parent.exists() or out.is_dir():
         raise FlightLogError(f"cannot write {out}: {'it is a directory' if out.is_dir() else 'no such folder'}")
-    latency, latency_line = gnss_latency_choice(args.flight, settings.gnss_velocity_latency, args.gnss_latency)
+    latency, latency_line = gnss_latency_choice(args.flight, settings.gnss_latencies, args.gnss_latency)
     print(f"estimate: {latency_line}")
-    if latency != settings.gnss_velocity_latency:
-        settings = load_settings(args.config, window=args.window, gnss_velocity_latency=latency)
-    samples, report = read_flight_log(args.flight, rate=settings.rate,
-                                      gnss_latency=settings.gnss_velocity_latency)
+    if latency != settings.gnss_latencies:
+        settings = load_settings(args.config, window=args.window, gnss_velocity_latency=latency[0],
+                                 gnss_vertical_velocity_latency=latency[1])
+    samples, report = read_flight_log(args.flight, rate=settings.rate, gnss_latency=settings.gnss_latencies)
     estimator = AirDataEstimator(args.estimator, settings)
     tmp = out.with_name(out.name + ".partial")
     bar = None

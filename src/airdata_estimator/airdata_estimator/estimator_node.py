@@ -46,8 +46,8 @@ margin), ``airdata/aero_coefficients``, ``airdata/status`` (EstimatorStatus, wit
 monitor's state), ``airdata/wind`` (geometry_msgs/TwistWithCovarianceStamped, ENU velocity
 of the air mass, as mavros' wind_estimation), ``/diagnostics`` (1 Hz; an ``airdata: pitot``
 entry, ERROR while the pitot is judged faulty; ``airdata: gnss latency``, WARN where the last
-10 minutes of samples show the GNSS velocity later or earlier than ``gnss_velocity_latency``
-says, ``gnss_latency.LatencyMonitor``).
+10 minutes of samples show the GNSS velocity later or earlier than the config's latencies
+say, ``gnss_latency.LatencyMonitor``).
 """
 from __future__ import annotations
 
@@ -81,7 +81,7 @@ except ImportError:
 from . import route_messages
 from .air_data import AirDataEstimator
 from .estimators import ESTIMATORS
-from .gnss_latency import LatencyMonitor
+from .gnss_latency import LatencyMonitor, latency_text
 from .ros_inputs import (SampleAssembler, airspeed_from_differential_pressure, covariance_ned_to_enu, enu_to_ned,
                          flu_to_frd, ned_to_enu, quaternion_enu_flu_to_euler_ned_frd)
 from .samples import rotation_nb
@@ -179,12 +179,12 @@ class EstimatorNode(Node):
         self.rho = float(g("air_density"))
         self.frame_id = g("frame_id")
         self.pitot_timeout = float(g("pitot_timeout"))
-        self.assembler = SampleAssembler(max_age=float(g("max_age")), gnss_latency=settings.gnss_velocity_latency,
+        self.assembler = SampleAssembler(max_age=float(g("max_age")), gnss_latency=settings.gnss_latencies,
                                          pitot_timeout=self.pitot_timeout)
-        self.latency_monitor = LatencyMonitor(settings.gnss_velocity_latency)  # /diagnostics: gnss latency
-        if self.input_delay < settings.gnss_velocity_latency:
+        self.latency_monitor = LatencyMonitor(settings.gnss_latencies)  # /diagnostics: gnss latency
+        if self.input_delay < max(settings.gnss_latencies):
             raise ParameterError(f"parameter 'input_delay' ({self.input_delay} s) must be at least the config's "
-                                 f"gnss_velocity_latency ({settings.gnss_velocity_latency} s)")
+                                 f"GNSS latency ({max(settings.gnss_latencies)} s)")
         self._warned: dict[str, float] = {}  # key -> monotonic time it was last logged (_warn_throttled)
         self._body_velocities: list = []  # (stamp, FLU velocity) awaiting an attitude (body_flu frame)
 
@@ -329,7 +329,7 @@ class EstimatorNode(Node):
             self._carried["rejected"] += b.stats.rejected
             self._carried["dropped"] += b.stats.dropped
         self.assembler = SampleAssembler(max_age=self.assembler.buffers["imu"].max_age,
-                                         gnss_latency=self.settings.gnss_velocity_latency,
+                                         gnss_latency=self.settings.gnss_latencies,
                                          pitot_timeout=self.pitot_timeout)
         self.counts["resets"] += self.estimator.resets  # the old estimator's own resets
         self.estimator = AirDataEstimator(self.estimator_name, self.settings)
@@ -579,12 +579,12 @@ class EstimatorNode(Node):
                                        fit_time_s=f"{fit.t:.1f}" if fit else "-",
                                        fit_gamma=f"{fit.gamma:.4f}" if fit else "-"))
         self.latency_monitor.update()  # a refit every 30 s: about 20 ms on 600 s of samples
-        lat = self.latency_monitor.fit
+        lat = self.latency_monitor.measured  # "H" or "H,V" (horizontal, vertical) s
         arr.status.append(_warn_status("airdata: gnss latency", self.cfg.get("gnss_velocity_topic", ""),
                                        *self.latency_monitor.status(),
-                                       configured_s=f"{self.latency_monitor.configured_s:.3f}",
-                                       measured_s=f"{lat.latency_s:.3f}" if lat else "-",
-                                       std_s=f"{lat.std_s:.3f}" if lat else "-"))
+                                       configured_s=latency_text(self.latency_monitor.configured),
+                                       measured_s=latency_text(lat[0]) if lat else "-",
+                                       std_s=latency_text(lat[1]) if lat else "-"))
         d_va, d_alpha_aero, d_alpha_wind = self.estimator.lasting
         arr.status.append(_warn_status("airdata: lasting gust", self.estimator.name,
                                        *self.estimator.lasting_gust_status(),

@@ -10,11 +10,12 @@ interpolation (yaw unwrapped first), never extrapolated: grid points beyond the 
 and last row, or inside a gap of more than ``max_gap`` seconds between rows, are left out
 (and counted).
 
-``gnss_latency`` (s; ``Settings.gnss_velocity_latency``): a GNSS receiver reports the
+``gnss_latency`` (s; ``Settings.gnss_latencies``): a GNSS receiver reports the
 velocity it measured this long ago (ArduPilot's GPS_DELAY_MS, PX4's EKF2_GPS_DELAY). The
-velocity columns are then read ``gnss_latency`` later than the other columns, so that every
-sample pairs quantities of the same instant; the last ``gnss_latency`` seconds of the log,
-which have no such velocity yet, are left out.
+velocity columns are then read ``gnss_latency`` later than the other columns (vn, ve by the
+horizontal latency and vd by the vertical one where the two are given apart), so that every
+sample pairs quantities of the same instant; the last seconds of the log, which have no
+such velocity yet, are left out.
 """
 from __future__ import annotations
 
@@ -119,14 +120,16 @@ def read_kinematics(path: pathlib.Path | str) -> tuple[np.ndarray, np.ndarray, n
 
 
 def read_flight_log(path: pathlib.Path | str, rate: float = 10.0, max_gap: float = 0.5,
-                    gnss_latency: float = 0.0) -> tuple[list[Sample], LogReport]:
+                    gnss_latency: float | tuple[float, float] = 0.0) -> tuple[list[Sample], LogReport]:
+    """``gnss_latency``: s, or (horizontal, vertical) s (``Settings.gnss_latencies``)."""
     cols, n_rows = read_columns(path)
     cols, skipped_bad, skipped_time = _usable_rows(cols, n_rows)
     t = cols["t"]
-    if gnss_latency > 0.0 and t.size:
-        aligned = t + gnss_latency <= t[-1] + 1e-9
-        for name in ("vn", "ve", "vd"):
-            cols[name] = np.interp(t + gnss_latency, t, cols[name])
+    lat_h, lat_v = (gnss_latency, gnss_latency) if np.isscalar(gnss_latency) else gnss_latency
+    if max(lat_h, lat_v) > 0.0 and t.size:
+        aligned = t + max(lat_h, lat_v) <= t[-1] + 1e-9
+        for name, lat in (("vn", lat_h), ("ve", lat_h), ("vd", lat_v)):
+            cols[name] = np.interp(t + lat, t, cols[name])
         cols = {k: v[aligned] for k, v in cols.items()}
         t = cols["t"]
     if t.size < 2:

@@ -74,10 +74,6 @@ class LatencyFit:
         return (f"GNSS velocity latency {self.latency_s:.3f} +- {self.std_s:.3f} s "
                 f"(from {self.windows} windows of the log's own kinematics; residual {self.residual_rms:.3f} m/s)")
 
-    def contradicts(self, latency_s: float) -> bool:
-        """Whether a latency (s; a config's) is more than ``CONTRADICTS_S`` and 3 standard
-        deviations from this one: what ``estimate`` and the node warn about."""
-        return abs(latency_s - self.latency_s) > max(CONTRADICTS_S, 3.0 * self.std_s)
 
 
 def _running_mean(x: np.ndarray, n: int) -> np.ndarray:
@@ -145,7 +141,8 @@ def _vertex(taus: np.ndarray, mse: np.ndarray, search_s) -> float:
 
 def fit_gnss_latency(t: np.ndarray, f_b: np.ndarray, euler: np.ndarray, v_ned: np.ndarray,
                      window_s: float = 1.0, detrend_s: float = 30.0,
-                     search_s: tuple[float, float] = (-0.3, 1.0), max_std_s: float = 0.03) -> LatencyFit:
+                     search_s: tuple[float, float] = (-0.3, 1.0), max_std_s: float = 0.04,
+                     axes: tuple[int, ...] = (0, 1, 2)) -> LatencyFit:
     """The latency (s) by which the GNSS velocity v_ned (N, 3; NED, m/s) lags the specific
     force f_b (N, 3; FRD) and attitude euler (N, 3; rad), all on the times t (N,; s,
     increasing; an irregular log is first resampled onto its median step).
@@ -157,9 +154,12 @@ def fit_gnss_latency(t: np.ndarray, f_b: np.ndarray, euler: np.ndarray, v_ned: n
     variance, which pulls the smallest residual toward half-sample latencies (by 0.03 s at
     10 Hz with 0.08 m/s GNSS noise). Raises LatencyError when the log is too short, when its
     accelerations change too little to tell (std above ``max_std_s``) or when the best
-    shift is at the edge of the search. ``max_std_s`` 0.03 s: a 1 Hz receiver interpolated
-    into a 10 Hz log was fitted 0.095 s off with a std of 0.044 s (accepted at 0.05); every
-    10, 5 and 2 Hz flight tried had at most 0.023 s.
+    shift is at the edge of the search. ``axes``: the NED axes of the velocity fitted
+    (``fit_gnss_latencies``: horizontal and vertical apart). ``max_std_s`` 0.04 s: a 1 Hz
+    receiver interpolated into a 10 Hz log was fitted 0.095 s off with a std of 0.044 s
+    (accepted at 0.05); every 10, 5 and 2 Hz flight tried had at most 0.036 s (a horizontal
+    alone; all three axes at most 0.033 s, the simulator's first 130 s with its start-up
+    transient, whose residual is not quadratic in the shift: 0.03 refused it).
 
     A receiver slower than the log: interpolated between its samples, the fit is its latency
     (5 and 2 Hz within 0.013 s on four flights); held (zero-order), its latency plus about
@@ -187,8 +187,10 @@ def fit_gnss_latency(t: np.ndarray, f_b: np.ndarray, euler: np.ndarray, v_ned: n
     acc_change = a_int[start + n] - a_int[start]
     n_detrend = max(1, int(round(detrend_s / (n * dt))))
 
+    axes = list(axes)
+
     def residuals(m: int) -> np.ndarray:
-        e = (v_ned[start + n + m] - v_ned[start + m]) - acc_change
+        e = (v_ned[start + n + m] - v_ned[start + m])[:, axes] - acc_change[:, axes]
         return e - _running_mean(e, n_detrend)
 
     # squared residual of each window (rows: shifts), so any set of windows' MSE is a mean
@@ -197,8 +199,8 @@ def fit_gnss_latency(t: np.ndarray, f_b: np.ndarray, euler: np.ndarray, v_ned: n
     tau = _vertex(shifts * dt, mse, search_s)
     std = math.hypot(_block_sandwich_std(shifts * dt, sq, tau, max(2, start.size // BLOCK_WINDOWS)),
                      RESOLUTION * dt)
-    sigma2 = float(np.min(mse)) / 3.0  # per axis
-    fit = LatencyFit(tau, std, math.sqrt(sigma2), int(start.size), shifts * dt, np.sqrt(mse / 3.0))
+    sigma2 = float(np.min(mse)) / len(axes)  # per axis
+    fit = LatencyFit(tau, std, math.sqrt(sigma2), int(start.size), shifts * dt, np.sqrt(mse / len(axes)))
     if std > max_std_s:
         raise LatencyError(f"the log's accelerations change too little to measure the GNSS latency: "
                            f"{tau:.3f} +- {std:.3f} s from {start.size} windows, a standard deviation above "
@@ -207,20 +209,74 @@ def fit_gnss_latency(t: np.ndarray, f_b: np.ndarray, euler: np.ndarray, v_ned: n
     return fit
 
 
-class LatencyMonitor:
-    """The live node's check of its configured latency (``/diagnostics``): the samples it
-    forms, whose GNSS velocity is already read ``configured_s`` later, over the last
-    ``span_s``, refitted every ``every_s`` once ``min_span_s`` are in. What it measures there
-    is what the configured latency leaves; ``fit`` holds the total (configured + that). A
-    gap of more than ``max_gap_s`` between samples (a reset, a dropout) starts afresh."""
+@dataclasses.dataclass(frozen=True)
+class LatencyFits:
+    """The latency of the whole velocity and of its horizontal and vertical parts apart
+    (each None where the log cannot tell; ``reason`` says why for the whole)."""
+    all: LatencyFit | None
+    horizontal: LatencyFit | None
+    vertical: LatencyFit | None
+    reason: str = ""
 
-    def __init__(self, configured_s: float, span_s: float = 600.0, every_s: float = 30.0,
+    @property
+    def split(self) -> bool:
+        """Whether the horizontal and the vertical velocity contradict each other (more than
+        ``CONTRADICTS_S`` and 3 standard deviations of their difference apart): a log whose
+        vertical velocity comes from another source (ALFA: the autopilot's fused one beside
+        the raw GNSS message's horizontal, 0.00 against 0.14 s)."""
+        h, v = self.horizontal, self.vertical
+        return bool(h and v and abs(h.latency_s - v.latency_s) > max(CONTRADICTS_S, 3.0 * math.hypot(h.std_s, v.std_s)))
+
+    def latencies(self) -> tuple[float, float] | None:
+        """(horizontal, vertical) latency, s, each at least 0: apart where they ``split``, the
+        whole's for both otherwise; None where the whole cannot be told."""
+        if self.split:
+            return max(self.horizontal.latency_s, 0.0), max(self.vertical.latency_s, 0.0)
+        return None if self.all is None else (max(self.all.latency_s, 0.0),) * 2
+
+    def summary(self) -> str:
+        if self.all is None:
+            return f"GNSS velocity latency not measured: {self.reason}"
+        text = self.all.summary()
+        if self.split:
+            text += (f"; the horizontal and the vertical velocity disagree: {self.horizontal.latency_s:.3f} +- "
+                     f"{self.horizontal.std_s:.3f} and {self.vertical.latency_s:.3f} +- {self.vertical.std_s:.3f} s")
+        return text
+
+
+def fit_gnss_latencies(t, f_b, euler, v_ned, **options) -> LatencyFits:
+    """:func:`fit_gnss_latency` of all three axes, of north and east, and of down."""
+    fits, reason = [], ""
+    for axes in ((0, 1, 2), (0, 1), (2,)):
+        try:
+            fits.append(fit_gnss_latency(t, f_b, euler, v_ned, axes=axes, **options))
+        except LatencyError as exc:
+            fits.append(None)
+            reason = reason or str(exc)
+    return LatencyFits(*fits, reason=reason if fits[0] is None else "")
+
+
+def latency_text(values: tuple[float, float], fmt: str = ".3f") -> str:
+    """'a' where the two are the same, 'a,b' otherwise."""
+    h, v = (format(x, fmt) for x in values)
+    return h if h == v else f"{h},{v}"
+
+
+class LatencyMonitor:
+    """The live node's check of its configured latencies (``/diagnostics``): the samples it
+    forms, whose GNSS velocity is already read the configured (horizontal, vertical) latency
+    later, over the last ``span_s``, refitted every ``every_s`` once ``min_span_s`` are in.
+    What it measures there is what the configured latency leaves; ``measured`` is the total
+    (configured + that). A gap of more than ``max_gap_s`` between samples (a reset, a
+    dropout) starts afresh."""
+
+    def __init__(self, configured_s: float | tuple[float, float], span_s: float = 600.0, every_s: float = 30.0,
                  min_span_s: float = 120.0, max_gap_s: float = 1.0):
-        self.configured_s = configured_s
+        self.configured = (configured_s,) * 2 if np.isscalar(configured_s) else tuple(configured_s)
         self.span_s, self.every_s, self.min_span_s, self.max_gap_s = span_s, every_s, min_span_s, max_gap_s
         self._rows: collections.deque = collections.deque()  # (t, f_b (3), euler (3), v_ned (3))
         self._fitted_at = -math.inf
-        self.fit: LatencyFit | None = None
+        self.fits: LatencyFits | None = None  # of what the configured latency leaves
         self.reason = f"not measured yet (needs {min_span_s:g} s of flight)"
 
     def add(self, t: float, f_b, euler, v_ned) -> None:
@@ -240,20 +296,30 @@ class LatencyMonitor:
             return
         self._fitted_at = t_end
         rows = np.array(self._rows)
-        try:
-            left = fit_gnss_latency(rows[:, 0], rows[:, 1:4], rows[:, 4:7], rows[:, 7:10])
-        except LatencyError as exc:
-            self.fit, self.reason = None, str(exc)
-            return
-        self.fit = dataclasses.replace(left, latency_s=self.configured_s + left.latency_s,
-                                       taus=self.configured_s + left.taus)
-        self.reason = ""
+        fits = fit_gnss_latencies(rows[:, 0], rows[:, 1:4], rows[:, 4:7], rows[:, 7:10])
+        self.fits, self.reason = (None, fits.reason) if fits.all is None else (fits, "")
+
+    @property
+    def measured(self) -> tuple[tuple[float, float], tuple[float, float]] | None:
+        """((horizontal, vertical) latency, their standard deviations), s; None until fitted."""
+        if self.fits is None:
+            return None
+        f = self.fits
+        left, stds = (((f.horizontal.latency_s, f.vertical.latency_s), (f.horizontal.std_s, f.vertical.std_s))
+                      if f.split else ((f.all.latency_s,) * 2, (f.all.std_s,) * 2))
+        return tuple(c + x for c, x in zip(self.configured, left)), stds
 
     def status(self) -> tuple[bool, str]:
-        """(warn, message): warn where the measured latency contradicts the configured one."""
-        if self.fit is None:
+        """(warn, message): warn where the measured latencies contradict the configured ones
+        (``CONTRADICTS_S`` and 3 standard deviations)."""
+        if self.fits is None:
             return False, self.reason
-        if self.fit.contradicts(self.configured_s):
-            return True, (f"{self.fit.summary()}; gnss_velocity_latency is {self.configured_s:.3f} s: "
-                          f"set it to {max(self.fit.latency_s, 0.0):.2f}")
-        return False, f"{self.fit.summary()}; gnss_velocity_latency {self.configured_s:.3f} s agrees"
+        (total, stds), conf = self.measured, self.configured
+        text = (f"GNSS velocity latency {latency_text(total)} +- {latency_text(stds)} s (from {self.fits.all.windows} windows "
+                f"of the samples' own kinematics)")
+        if any(abs(m - c) > max(CONTRADICTS_S, 3.0 * sd) for m, c, sd in zip(total, conf, stds)):
+            h, v = (max(x, 0.0) for x in total)
+            fix = f"set gnss_velocity_latency to {h:.2f}" + (
+                f" and gnss_vertical_velocity_latency to {v:.2f}" if f"{h:.2f}" != f"{v:.2f}" else "")
+            return True, f"{text}; configured {latency_text(conf)} s: {fix}"
+        return False, f"{text}; configured {latency_text(conf)} s agrees"

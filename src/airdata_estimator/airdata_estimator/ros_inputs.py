@@ -147,8 +147,11 @@ class InputBuffer:
 class SampleAssembler:
     """Buffers per role; ``sample(t)`` forms the estimator's sample, or says what is missing."""
 
-    def __init__(self, max_age: float = 0.5, gnss_latency: float = 0.0, pitot_timeout: float = 2.0):
-        self.gnss_latency = gnss_latency  # s: the GNSS velocity of time t arrives stamped t + latency
+    def __init__(self, max_age: float = 0.5, gnss_latency: float | tuple[float, float] = 0.0,
+                 pitot_timeout: float = 2.0):
+        # s: the GNSS velocity of time t arrives stamped t + latency; (horizontal, vertical)
+        # where the two differ (Settings.gnss_latencies)
+        self.gnss_latency = (gnss_latency,) * 2 if np.isscalar(gnss_latency) else tuple(gnss_latency)
         self.pitot_timeout = pitot_timeout  # s without pitot messages before the pitot counts as gone
         self._first_t: float | None = None  # the first sample time asked for
         self.buffers = {
@@ -170,9 +173,12 @@ class SampleAssembler:
         since = last if math.isfinite(last) else (t if self._first_t is None else self._first_t)
         return t - since >= self.pitot_timeout
 
-    def _stamp_for(self, role: str, t: float) -> float:
-        """The stamp a role's message for sample time t carries: the GNSS velocity t + latency."""
-        return t + self.gnss_latency if role == "gnss_velocity" else t
+    def _stamp_for(self, role: str, t: float, last: bool = True) -> float:
+        """The stamp a role's message for sample time t carries: the GNSS velocity t + latency
+        (``last``: the later of its horizontal and vertical latency, else the earlier)."""
+        if role != "gnss_velocity":
+            return t
+        return t + (max(self.gnss_latency) if last else min(self.gnss_latency))
 
     def first_time(self, period: float) -> float | None:
         """The earliest sample time on the grid ``k * period`` (s) that every role's oldest
@@ -183,7 +189,7 @@ class SampleAssembler:
         for role, buf in self.buffers.items():
             if not buf.stamps:
                 return None
-            firsts.append(buf.stamps[0] - self._stamp_for(role, 0.0))
+            firsts.append(buf.stamps[0] - self._stamp_for(role, 0.0, last=False))
         return math.ceil(round(max(firsts) / period, 6)) * period
 
     def ready(self, t: float) -> bool:
@@ -205,7 +211,11 @@ class SampleAssembler:
             self._first_t = t
         values, missing = {}, []
         for role, buf in self.buffers.items():
-            v = buf.at(self._stamp_for(role, t))
+            if role == "gnss_velocity":  # north and east at the horizontal latency, down at the vertical
+                h, v = (buf.at(t + lat) for lat in self.gnss_latency)
+                v = None if h is None or v is None else np.array([h[0], h[1], v[2]])
+            else:
+                v = buf.at(t)
             if v is None:
                 missing.append(role)
             values[role] = v

@@ -88,6 +88,11 @@ class Settings:
     # logged flight, gnss_latency.py, which ``airdata estimate`` prints). The flight-log
     # reader and the node pair each sample with the velocity reported this much later.
     gnss_velocity_latency: float = 0.0
+    # The vertical velocity's own latency, s, where it comes from another source than the
+    # horizontal (ArduPilot through mavros: the raw GNSS message has no vertical velocity and
+    # a log takes the autopilot's fused one; ALFA's kinematics put it at 0.00 s against the
+    # horizontal's 0.14, README "GNSS latency"); None: gnss_velocity_latency for all three.
+    gnss_vertical_velocity_latency: float | None = None
     # Divergence (air_data.py): the normalised squared residual of the newest sample, smoothed
     # over a window, above divergence_threshold for divergence_time (s) resets the estimator
     # to its prior. 0: off.
@@ -382,6 +387,8 @@ class Settings:
             raise SettingsError("'imu_pitch_offset' must be within +-0.35 rad (20 deg)")
         if not 0.0 <= self.gnss_velocity_latency <= 1.0:
             raise SettingsError("'gnss_velocity_latency' must be in [0, 1] s")
+        if self.gnss_vertical_velocity_latency is not None and not 0.0 <= self.gnss_vertical_velocity_latency <= 1.0:
+            raise SettingsError("'gnss_vertical_velocity_latency' must be in [0, 1] s (or null: as gnss_velocity_latency)")
         if not (self.pitot_fault_time >= 0.0 and self.pitot_monitor_start >= 0.0 and self.pitot_fault_sigmas >= 0.0
                 and self.pitot_fault_airspeed_power >= 0.0 and self.pitot_innovation_sigmas >= 0.0):
             raise SettingsError("'pitot_fault_time', 'pitot_monitor_start', 'pitot_fault_sigmas', "
@@ -427,6 +434,12 @@ class Settings:
             return self.arrival_weight
         e = min(1.0, max(0.0, excitation))
         return self.arrival_weight ** (1.0 - e) * self.arrival_weight_excited ** e
+
+    @property
+    def gnss_latencies(self) -> tuple[float, float]:
+        """(horizontal, vertical) GNSS velocity latency, s."""
+        v = self.gnss_vertical_velocity_latency
+        return self.gnss_velocity_latency, self.gnss_velocity_latency if v is None else v
 
     def w6(self, steady_wind_ned, measured: float | None = None) -> float:
         """W6 for the turbulence intensity, m/s (see turbulence_w6): with "measured", the

@@ -87,3 +87,18 @@ def test_time_going_backwards_is_skipped(tmp_path):
     samples, report = read_flight_log(path)
     assert report.skipped_time == 1
     assert [s.t for s in samples] == pytest.approx([0.0, 0.1, 0.2, 0.3, 0.4])
+
+
+def test_the_velocity_is_read_later_by_its_latency_each_axis_by_its_own(tmp_path):
+    """gnss_latency (0.3, 0.1): vn read 0.3 s later, vd 0.1 s; the last 0.3 s left out."""
+    path = tmp_path / "f.csv"
+    cols = list(REQUIRED)
+    lines = [",".join(cols)]
+    for ti in np.arange(50) * 0.1:
+        vals = {c: 0.0 for c in cols}
+        vals.update(t=ti, fz=-9.81, vn=18.0 + ti, vd=ti, pitot=18.0, h=100.0)
+        lines.append(",".join(repr(float(vals[c])) for c in cols))
+    path.write_text("\n".join(lines) + "\n")
+    samples, _ = read_flight_log(path, gnss_latency=(0.3, 0.1))
+    assert samples[-1].t == pytest.approx(4.6)
+    assert samples[10].v_ned[0] == pytest.approx(18.0 + 1.3) and samples[10].v_ned[2] == pytest.approx(1.1)

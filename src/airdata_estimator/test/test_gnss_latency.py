@@ -7,7 +7,8 @@ import math
 import numpy as np
 import pytest
 
-from airdata_estimator.gnss_latency import G, LatencyError, LatencyMonitor, fit_gnss_latency, kinematic_acceleration
+from airdata_estimator.gnss_latency import (G, LatencyError, LatencyMonitor, fit_gnss_latencies, fit_gnss_latency,
+                                            kinematic_acceleration)
 from airdata_estimator.samples import rotation_nb
 
 V = 18.0  # m/s
@@ -87,6 +88,20 @@ def test_short_logs_and_latencies_beyond_the_search_are_refused():
         fit_gnss_latency(*flight(1.5))
 
 
+def test_a_vertical_velocity_of_its_own_latency_is_found_apart():
+    """The horizontal velocity 0.25 s late, the vertical from another source on time: the
+    whole's fit lies between, the two apart split and are each recovered."""
+    t, f_b, euler, v = flight(0.25, duration=300.0)
+    v[:, 2] = flight(0.0, duration=300.0, seed=5)[3][:, 2]
+    fits = fit_gnss_latencies(t, f_b, euler, v)
+    assert fits.split and 0.0 < fits.all.latency_s < 0.25
+    h, vert = fits.latencies()
+    assert abs(h - 0.25) < 0.03 and abs(vert - 0.0) < 0.03
+    assert "the horizontal and the vertical velocity disagree" in fits.summary()
+    same = fit_gnss_latencies(*flight(0.25, duration=300.0))
+    assert not same.split and same.latencies() == (same.all.latency_s,) * 2
+
+
 def test_the_monitor_measures_what_the_configured_latency_leaves_and_warns():
     """The node's samples pair each velocity with the inputs ``configured`` s earlier: a
     receiver 0.3 s late under a config of 0.1 s leaves 0.2 s, which the monitor adds back."""
@@ -97,14 +112,30 @@ def test_the_monitor_measures_what_the_configured_latency_leaves_and_warns():
             monitor.add(t[k], f_b[k], euler[k], v[k + shift])
             if k == 1000:  # 100 s: too little yet
                 monitor.update()
-                assert monitor.fit is None and monitor.status() == (False, "not measured yet (needs 120 s of flight)")
+                assert monitor.measured is None and monitor.status() == (False, "not measured yet (needs 120 s of flight)")
         monitor.update()
         warn, message = monitor.status()
-        assert abs(monitor.fit.latency_s - 0.3) < 0.015
+        (h, vert), _ = monitor.measured
+        assert abs(h - 0.3) < 0.015 and h == vert
         if configured == 0.1:
-            assert warn and "gnss_velocity_latency is 0.100 s: set it to 0.30" in message
+            assert warn and "configured 0.100 s: set gnss_velocity_latency to 0.30" in message, message
         else:
-            assert not warn and "gnss_velocity_latency 0.300 s agrees" in message
+            assert not warn and "configured 0.300 s agrees" in message, message
+
+
+def test_the_monitor_names_both_latencies_where_they_differ():
+    """ALFA's case: the horizontal 0.14 s late, the vertical on time, under a config of 0.1."""
+    t, f_b, euler, v = flight(0.14, duration=200.0)
+    v[:, 2] = flight(0.0, duration=200.0, seed=5)[3][:, 2]
+    paired = np.column_stack([np.interp(t + 0.1, t, v[:, i]) for i in range(3)])
+    monitor = LatencyMonitor(configured_s=(0.1, 0.1))
+    for k in range(t.size - 1):
+        monitor.add(t[k], f_b[k], euler[k], paired[k])
+    monitor.update()
+    warn, message = monitor.status()
+    (h, vert), _ = monitor.measured
+    assert abs(h - 0.14) < 0.03 and abs(vert) < 0.03
+    assert warn and "and gnss_vertical_velocity_latency to 0.0" in message, message
 
 
 def test_the_monitor_starts_afresh_after_a_gap():
@@ -115,4 +146,4 @@ def test_the_monitor_starts_afresh_after_a_gap():
         if not 500 <= k < 520:
             monitor.add(t[k], f_b[k], euler[k], v[k])
     monitor.update()
-    assert monitor.fit is not None and monitor.fit.windows < 150
+    assert monitor.fits is not None and monitor.fits.all.windows < 150

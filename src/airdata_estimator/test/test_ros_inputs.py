@@ -154,3 +154,18 @@ def test_covariance_ned_to_enu():
     enu = covariance_ned_to_enu(cov)
     # E, N, U: variances swapped in x, y; a covariance with down changes sign with up
     np.testing.assert_allclose(enu, [[2.0, 0.1, -0.3], [0.1, 1.0, -0.2], [-0.3, -0.2, 3.0]])
+
+
+def test_horizontal_and_vertical_velocity_each_at_their_own_latency():
+    """Settings.gnss_latencies (0.2, 0.0): north and east from the message stamped t + 0.2,
+    down from t; ready once the later of the two has come."""
+    a = SampleAssembler(gnss_latency=(0.2, 0.0))
+    for k in range(30):
+        t = 0.1 * k
+        for role, v in (("imu", (0.0, 0.0, -9.8, 0.0)), ("attitude", (0.0, 0.0, 0.0)), ("altitude", (100.0,)),
+                        ("pitot", (18.0,))):
+            a.buffers[role].add(t, v)
+        a.buffers["gnss_velocity"].add(t, (10.0 * t, 0.0, t))  # north and down: their stamp's time
+    assert a.ready(2.7) and not a.ready(2.75)
+    sample, missing = a.sample(1.0)
+    assert missing == [] and sample.v_ned[0] == pytest.approx(12.0) and sample.v_ned[2] == pytest.approx(1.0)
