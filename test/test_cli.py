@@ -258,6 +258,12 @@ def test_real_flight_import_estimate_and_compare_with_ardupilot(tmp_path):
     split = re.search(r"the horizontal and the vertical velocity disagree: (-?[\d.]+) \+- [\d.]+ and "
                       r"(-?[\d.]+) \+- [\d.]+ s; using the config's 0.100 s. WARNING", r.stdout)
     assert split and abs(float(split.group(1)) - 0.14) < 0.03 and abs(float(split.group(2))) < 0.04, r.stdout
+    auto = airdata("estimate", str(flight), "--config", "real", "--gnss-latency", "auto", "--out", str(est))
+    used = re.search(r"using (0\.1\d\d) s horizontal, (0\.0\d\d) s vertical \(--gnss-latency auto\)", auto.stdout)
+    assert auto.returncode == 0 and used, auto.stdout + auto.stderr
+    given = airdata("estimate", str(flight), "--config", "real", "--gnss-latency", "0.14,0", "--out", str(est))
+    assert "using --gnss-latency 0.140 s horizontal, 0.000 s vertical" in given.stdout, given.stdout
+    assert "WARNING" not in given.stdout, given.stdout
     r = airdata("compare", str(est), "--reference", str(flight), "--json", str(out), "--plots", str(tmp_path / "p"))
     assert r.returncode == 0, r.stderr
     c = json.loads(out.read_text())

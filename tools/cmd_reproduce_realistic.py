@@ -85,7 +85,7 @@ def estimate_and_score(path, settings, skip: float, fault_at: float | None = Non
     from airdata_estimator.flightlog import read_flight_log
     import numpy as np
 
-    samples, _ = read_flight_log(path, rate=settings.rate, gnss_latency=settings.gnss_velocity_latency)
+    samples, _ = read_flight_log(path, rate=settings.rate, gnss_latency=settings.gnss_latencies)
     truth = read_truth(path)
     est = AirDataEstimator("mhe", settings)
     rows = np.array([est.step(s).full_row() for s in samples])

@@ -20,7 +20,9 @@
 #    i.e. gamma known; a real pitot reads 10-20 % off);
 #  - gnss_velocity_latency 0.1 s (the receiver's): without it the 0.1 s lag of the vertical
 #    velocity halves K*C_Lalpha (0.27 instead of 0.49-0.55 on seed 1); the ALFA flight's own
-#    kinematics say 0.107 +- 0.014 s (gnss_latency.py; its horizontal velocity alone 0.138). `airdata estimate` prints what a log
+#    kinematics say 0.138 +- 0.010 s for its raw GNSS horizontal velocity and 0.001 +- 0.017 s
+#    for its vertical one, the autopilot's fused (gnss_latency.py; gnss_vertical_velocity_latency
+#    takes such a vertical latency apart). `airdata estimate` prints what a log
 #    says and warns where this is off; --gnss-latency auto uses it (README "GNSS latency");
 #  - turbulence_mean_tau 60 s (mhe.py) until 2026-12-18, then the pitot's log-Jacobian instead
 #    (gamma_jacobian_weight, below): turbulence has zero mean; without either, in W6 = 6 m/s
