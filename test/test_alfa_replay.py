@@ -4,7 +4,9 @@ its horizontal wind compared with ArduPilot's own wind_estimation.
 
 Replayed as logged (header stamps, on a /clock from this test at 4x real time):
 /mavros/imu/data_raw (10 Hz specific force and rates), /mavros/imu/data (its 2.5 Hz
-attitude, which the node interpolates), /mavros/global_position/raw/gps_vel (ENU),
+attitude, which the node interpolates), /mavros/global_position/raw/gps_vel (ENU; its z is
+never set by mavros), /mavros/local_position/velocity (the autopilot's fused velocity, as
+/mavros/local_position/velocity_local: the profile's down velocity),
 /mavros/global_position/rel_alt (Float64), and the logged pitot airspeed
 (nav_info/airspeed 'measured', ~19 Hz) as the equivalent differential pressure
 0.5 rho V^2 with rho = 1.225 kg/m^3 (ALFA has no diff_pressure topic; the node converts
@@ -64,6 +66,7 @@ def _replay(launch, ros) -> dict:
     from std_msgs.msg import Float64
 
     raw, att, vel = _read("mavros-imu-data_raw"), _read("mavros-imu-data"), _read("mavros-global_position-raw-gps_vel")
+    vvel = _read("mavros-local_position-velocity")  # the autopilot's fused velocity: its z, the profile's vertical
     alt, asp, ref = (_read("mavros-global_position-rel_alt"), _read("mavros-nav_info-airspeed"),
                      _read("mavros-wind_estimation"))
     t0 = _stamps(raw)[0] - 1000.0  # clock starts at 1000 s
@@ -71,7 +74,7 @@ def _replay(launch, ros) -> dict:
     events = []
     for i, t in enumerate(_stamps(raw)):
         events.append((t - t0, "raw", i))
-    for name, d in (("att", att), ("vel", vel), ("alt", alt), ("asp", asp)):
+    for name, d in (("att", att), ("vel", vel), ("vvel", vvel), ("alt", alt), ("asp", asp)):
         for i, t in enumerate(_stamps(d)):
             events.append((t - t0, name, i))
     events.sort()
@@ -79,6 +82,7 @@ def _replay(launch, ros) -> dict:
     pub = {"raw": ros.node.create_publisher(Imu, "/mavros/imu/data_raw", q),
            "att": ros.node.create_publisher(Imu, "/mavros/imu/data", q),
            "vel": ros.node.create_publisher(TwistStamped, "/mavros/global_position/raw/gps_vel", q),
+           "vvel": ros.node.create_publisher(TwistStamped, "/mavros/local_position/velocity_local", q),
            "alt": ros.node.create_publisher(Float64, "/mavros/global_position/rel_alt", q),
            "asp": ros.node.create_publisher(FluidPressure, "/mavros/imu/diff_pressure", q),
            "clock": ros.node.create_publisher(Clock, "/clock", 10)}
@@ -111,12 +115,13 @@ def _replay(launch, ros) -> dict:
                 setattr(m.angular_velocity, axis, d[f"field.angular_velocity.{axis}"][i])
                 setattr(m.linear_acceleration, axis, d[f"field.linear_acceleration.{axis}"][i])
             pub[name].publish(m)
-        elif name == "vel":
+        elif name in ("vel", "vvel"):
+            d = vel if name == "vel" else vvel
             m = TwistStamped()
             m.header.stamp = stamp(t)
-            m.twist.linear.x, m.twist.linear.y = vel["field.twist.linear.x"][i], vel["field.twist.linear.y"][i]
-            m.twist.linear.z = vel["field.twist.linear.z"][i]
-            pub["vel"].publish(m)
+            m.twist.linear.x, m.twist.linear.y = d["field.twist.linear.x"][i], d["field.twist.linear.y"][i]
+            m.twist.linear.z = d["field.twist.linear.z"][i]
+            pub[name].publish(m)
         elif name == "alt":
             pub["alt"].publish(Float64(data=float(alt["field.data"][i])))
         else:
@@ -163,15 +168,15 @@ def test_alfa_wind_direction_agrees_with_ardupilot(launch, ros):
 
 @pytest.mark.skipif(not ALFA.is_dir(), reason="../shared/data/alfa is not beside this checkout")
 def test_alfa_live_latency_check_finds_ardupilots_gnss_delay(launch, ros):
-    """The node's `default` config assumes no GNSS latency; its own samples of this flight
-    show the raw GNSS velocity late (0.137 +- 0.010 s on 2026-12-22; the message has no
-    vertical velocity, so this is the horizontal's: `estimate` on the imported log, whose
-    vertical velocity is the autopilot's fused one, says 0.107 overall and 0.138 for the
-    horizontal alone), so `/diagnostics` warns and names the value."""
+    """The node's `default` config assumes no GNSS latency (and the profile's fused down
+    velocity none); its own samples of this flight show the raw GNSS horizontal velocity
+    late and the fused vertical on time (`estimate` on the imported log: 0.138 +- 0.010 and
+    0.001 +- 0.017 s), so `/diagnostics` warns and names both values."""
     from diagnostic_msgs.msg import DiagnosticStatus
 
     status = _replay(launch, ros)["latency"]
     values = {kv.key: kv.value for kv in status.values}
     assert values["configured_s"] == "0.000" and values["measured_s"] != "-", status.message
-    assert abs(float(values["measured_s"]) - 0.1) < 0.05 and float(values["std_s"]) < 0.03, values
+    horizontal = float(values["measured_s"].split(",")[0])
+    assert abs(horizontal - 0.14) < 0.03 and float(values["std_s"].split(",")[0]) < 0.03, values
     assert status.level == DiagnosticStatus.WARN and "set gnss_velocity_latency to 0.1" in status.message, status.message

@@ -189,9 +189,11 @@ class FlightPublisher:
         node = ros.node
         if profile == "mavros":
             self.topics = {"imu": "/mavros/imu/data", "vel": "/mavros/global_position/raw/gps_vel",
-                           "dp": "/mavros/imu/diff_pressure", "alt": "/mavros/global_position/rel_alt"}
+                           "dp": "/mavros/imu/diff_pressure", "alt": "/mavros/global_position/rel_alt",
+                           "vvel": "/mavros/local_position/velocity_local"}
             self.pub = {"imu": node.create_publisher(Imu, self.topics["imu"], q),
-                        "alt": node.create_publisher(Float64, self.topics["alt"], q)}
+                        "alt": node.create_publisher(Float64, self.topics["alt"], q),
+                        "vvel": node.create_publisher(TwistStamped, self.topics["vvel"], q)}
         else:
             self.topics = {"imu": "imu", "att": "attitude", "vel": "gnss/velocity",
                            "dp": "pitot/differential_pressure", "alt": "altitude"}
@@ -238,6 +240,12 @@ class FlightPublisher:
             vel = TwistStamped()
             vel.header.stamp = stamp("vel")
             vel.twist.linear.x, vel.twist.linear.y, vel.twist.linear.z = ned_to_enu(r.gnss_velocity)
+            if "vvel" in self.pub:  # mavros: raw/gps_vel has no z; the fused velocity_local has it
+                fused = TwistStamped()
+                fused.header.stamp = vel.header.stamp
+                fused.twist.linear.z = vel.twist.linear.z
+                self.pub["vvel"].publish(fused)
+                vel.twist.linear.z = 0.0
             self.pub["vel"].publish(vel)
         if "dp" not in skip:
             dp = FluidPressure()
@@ -272,8 +280,9 @@ def test_estimator_node_rejects_an_unknown_executor(launch):
 
 
 def test_estimator_node_on_mavros_topics(launch, ros):
-    """The mavros profile: Imu (orientation FLU->ENU), gps_vel (ENU), diff_pressure (Pa),
-    rel_alt (Float64, no header), fed from a simulated flight on an accelerated /clock."""
+    """The mavros profile: Imu (orientation FLU->ENU), gps_vel (ENU, z never set, as mavros
+    publishes it), local_position/velocity_local (its z: the down velocity), diff_pressure
+    (Pa), rel_alt (Float64, no header), fed from a simulated flight on an accelerated /clock."""
     from airdata_msgs.msg import AirData
 
     samples = _flight(2, 40.0)

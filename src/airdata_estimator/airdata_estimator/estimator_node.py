@@ -33,6 +33,7 @@ the default, or ``profile:=mavros``; any ``<role>_topic``/``<role>_type`` given 
 | imu | sensor_msgs/Imu (FLU specific force and rates; its orientation is used when attitude_type is imu) |
 | attitude | geometry_msgs/QuaternionStamped, or ``imu`` (the Imu's orientation) |
 | gnss_velocity | geometry_msgs/TwistStamped: ``enu`` (x east, y north) or ``body_flu`` (rotated with the attitude) |
+| vertical_velocity | optional (``""``: the GNSS velocity's own z): geometry_msgs/TwistStamped, ENU, its ``linear.z`` the up velocity; ``mavros``: ``/mavros/local_position/velocity_local``, since ``raw/gps_vel`` has no z |
 | pitot | sensor_msgs/FluidPressure (differential pressure, Pa, converted with air_density) |
 | altitude | geometry_msgs/PointStamped (``point.z``) or std_msgs/Float64 (no header: stamped on arrival) |
 
@@ -90,12 +91,15 @@ from .settings import load_settings
 PROFILES = {
     "uav_sim": {
         "imu_topic": "imu", "attitude_topic": "attitude", "attitude_type": "quaternion_stamped",
-        "gnss_velocity_topic": "gnss/velocity", "gnss_velocity_frame": "enu",
+        "gnss_velocity_topic": "gnss/velocity", "gnss_velocity_frame": "enu", "vertical_velocity_topic": "none",
         "pitot_topic": "pitot/differential_pressure", "altitude_topic": "altitude", "altitude_type": "point_stamped",
     },
     "mavros": {
         "imu_topic": "/mavros/imu/data", "attitude_topic": "/mavros/imu/data", "attitude_type": "imu",
         "gnss_velocity_topic": "/mavros/global_position/raw/gps_vel", "gnss_velocity_frame": "enu",
+        # raw/gps_vel is GPS_RAW_INT's speed and course: mavros never sets its z. The down velocity
+        # is then the autopilot's fused one (local_position/velocity_local, ENU), as ALFA's log
+        "vertical_velocity_topic": "/mavros/local_position/velocity_local",
         "pitot_topic": "/mavros/imu/diff_pressure", "altitude_topic": "/mavros/global_position/rel_alt",
         "altitude_type": "float64",
     },
@@ -151,8 +155,8 @@ class EstimatorNode(Node):
         p("frame_id", "map")  # ENU frame of the published wind
         p("status_period", 1.0)  # s between /diagnostics messages
         p("executor", "events")  # events (rclpy's C++ EventsExecutor) | single (SingleThreadedExecutor)
-        for role in ("imu", "attitude", "gnss_velocity", "pitot", "altitude"):
-            p(f"{role}_topic", "")
+        for role in ("imu", "attitude", "gnss_velocity", "pitot", "altitude", "vertical_velocity"):
+            p(f"{role}_topic", "")  # "": the profile's; vertical_velocity "none": the GNSS velocity's z
         p("attitude_type", "")
         p("gnss_velocity_frame", "")
         p("altitude_type", "")
@@ -169,7 +173,11 @@ class EstimatorNode(Node):
         for key, allowed in checks.items():
             if self.cfg[key] not in allowed:
                 raise ParameterError(f"parameter '{key}' must be one of {', '.join(allowed)}, not '{self.cfg[key]}'")
+        self.vertical_source = self.cfg["vertical_velocity_topic"] not in ("", "none")
         settings = load_settings(g("config"), window=g("window") or None)
+        if self.vertical_source and settings.gnss_vertical_velocity_latency is None:
+            # an autopilot's fused velocity is of its own stamp: 0, unless the config says otherwise
+            settings = load_settings(g("config"), window=g("window") or None, gnss_vertical_velocity_latency=0.0)
         route_messages(_RosLogHandler(self.get_logger()))
         self.settings = settings
         self.estimator_name = g("estimator")
@@ -180,7 +188,7 @@ class EstimatorNode(Node):
         self.frame_id = g("frame_id")
         self.pitot_timeout = float(g("pitot_timeout"))
         self.assembler = SampleAssembler(max_age=float(g("max_age")), gnss_latency=settings.gnss_latencies,
-                                         pitot_timeout=self.pitot_timeout)
+                                         pitot_timeout=self.pitot_timeout, vertical_velocity=self.vertical_source)
         self.latency_monitor = LatencyMonitor(settings.gnss_latencies)  # /diagnostics: gnss latency
         if self.input_delay < max(settings.gnss_latencies):
             raise ParameterError(f"parameter 'input_delay' ({self.input_delay} s) must be at least the config's "
@@ -199,6 +207,8 @@ class EstimatorNode(Node):
         elif c["attitude_topic"] != c["imu_topic"]:
             self.create_subscription(Imu, c["attitude_topic"], self._on_imu_attitude, qos)
         self.create_subscription(TwistStamped, c["gnss_velocity_topic"], self._on_velocity, qos)
+        if self.vertical_source:
+            self.create_subscription(TwistStamped, c["vertical_velocity_topic"], self._on_vertical_velocity, qos)
         self.create_subscription(FluidPressure, c["pitot_topic"], self._on_pitot, qos)
         if c["altitude_type"] == "point_stamped":
             self.create_subscription(PointStamped, c["altitude_topic"], self._on_altitude, qos)
@@ -239,7 +249,9 @@ class EstimatorNode(Node):
         self.get_logger().info(
             f"estimator_node: {g('estimator')} (config {g('config')}, L = {settings.window}), profile "
             f"{g('profile')}, inputs {c['imu_topic']}, {c['attitude_topic']}, {c['gnss_velocity_topic']}, "
-            f"{c['pitot_topic']}, {c['altitude_topic']}")
+            f"{c['pitot_topic']}, {c['altitude_topic']}"
+            + (f", the down velocity from {c['vertical_velocity_topic']}" if self.vertical_source else "")
+            + f"; GNSS latency {latency_text(settings.gnss_latencies)} s")
         # The start-up's objects (rclpy, CasADi, the compiled functions: about 40 000) are never
         # garbage: out of the collector's sight, a full collection took about 1 ms instead of
         # 31-36 ms, a stall of 3 ticks at 100 Hz of inputs (bench node row, 2026-12-17).
@@ -299,6 +311,9 @@ class EstimatorNode(Node):
             self._body_velocities.append((_stamp(msg), flu_to_frd(v)))
             self._flush_body_velocities()
 
+    def _on_vertical_velocity(self, msg: TwistStamped) -> None:
+        self._add("vertical_velocity", _stamp(msg), (-msg.twist.linear.z,))  # ENU up -> NED down
+
     def _flush_body_velocities(self) -> None:
         """Rotate body-frame velocities into NED once the attitude at their stamp is known."""
         att = self.assembler.buffers["attitude"]
@@ -330,7 +345,7 @@ class EstimatorNode(Node):
             self._carried["dropped"] += b.stats.dropped
         self.assembler = SampleAssembler(max_age=self.assembler.buffers["imu"].max_age,
                                          gnss_latency=self.settings.gnss_latencies,
-                                         pitot_timeout=self.pitot_timeout)
+                                         pitot_timeout=self.pitot_timeout, vertical_velocity=self.vertical_source)
         self.counts["resets"] += self.estimator.resets  # the old estimator's own resets
         self.estimator = AirDataEstimator(self.estimator_name, self.settings)
         self._last_sample_t = -math.inf

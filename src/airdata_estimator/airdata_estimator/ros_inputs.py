@@ -148,7 +148,7 @@ class SampleAssembler:
     """Buffers per role; ``sample(t)`` forms the estimator's sample, or says what is missing."""
 
     def __init__(self, max_age: float = 0.5, gnss_latency: float | tuple[float, float] = 0.0,
-                 pitot_timeout: float = 2.0):
+                 pitot_timeout: float = 2.0, vertical_velocity: bool = False):
         # s: the GNSS velocity of time t arrives stamped t + latency; (horizontal, vertical)
         # where the two differ (Settings.gnss_latencies)
         self.gnss_latency = (gnss_latency,) * 2 if np.isscalar(gnss_latency) else tuple(gnss_latency)
@@ -161,6 +161,8 @@ class SampleAssembler:
             "pitot": InputBuffer(1, max_age=max_age),  # u_r^m
             "altitude": InputBuffer(1, max_age=max_age),  # h
         }
+        if vertical_velocity:  # the down velocity from its own source (the autopilot's fused one)
+            self.buffers["vertical_velocity"] = InputBuffer(1, max_age=max_age)  # NED down, m/s
 
     def specific_force(self, t: float) -> np.ndarray | None:
         """The specific force (FRD, m/s^2, shape (3,)) at t, as ``sample(t)`` takes f_z."""
@@ -175,10 +177,16 @@ class SampleAssembler:
 
     def _stamp_for(self, role: str, t: float, last: bool = True) -> float:
         """The stamp a role's message for sample time t carries: the GNSS velocity t + latency
-        (``last``: the later of its horizontal and vertical latency, else the earlier)."""
+        (``last``: the later of its horizontal and vertical latency, else the earlier; with a
+        ``vertical_velocity`` role, the horizontal's, and that role's the vertical's)."""
+        h, v = self.gnss_latency
+        if role == "vertical_velocity":
+            return t + v
         if role != "gnss_velocity":
             return t
-        return t + (max(self.gnss_latency) if last else min(self.gnss_latency))
+        if "vertical_velocity" in self.buffers:
+            return t + h
+        return t + (max(h, v) if last else min(h, v))
 
     def first_time(self, period: float) -> float | None:
         """The earliest sample time on the grid ``k * period`` (s) that every role's oldest
@@ -210,12 +218,13 @@ class SampleAssembler:
         if self._first_t is None:
             self._first_t = t
         values, missing = {}, []
+        down = self.buffers.get("vertical_velocity", self.buffers["gnss_velocity"])
         for role, buf in self.buffers.items():
             if role == "gnss_velocity":  # north and east at the horizontal latency, down at the vertical
-                h, v = (buf.at(t + lat) for lat in self.gnss_latency)
-                v = None if h is None or v is None else np.array([h[0], h[1], v[2]])
+                h, d = buf.at(t + self.gnss_latency[0]), down.at(t + self.gnss_latency[1])
+                v = None if h is None or d is None else np.array([h[0], h[1], d[-1]])
             else:
-                v = buf.at(t)
+                v = buf.at(self._stamp_for(role, t))
             if v is None:
                 missing.append(role)
             values[role] = v

@@ -169,3 +169,20 @@ def test_horizontal_and_vertical_velocity_each_at_their_own_latency():
     assert a.ready(2.7) and not a.ready(2.75)
     sample, missing = a.sample(1.0)
     assert missing == [] and sample.v_ned[0] == pytest.approx(12.0) and sample.v_ned[2] == pytest.approx(1.0)
+
+
+def test_a_vertical_velocity_of_its_own_source_gives_the_down_velocity():
+    """``vertical_velocity``: north and east from the GNSS message (at the horizontal latency),
+    down from the other role (at the vertical one); a sample waits for both."""
+    a = SampleAssembler(gnss_latency=(0.2, 0.0), vertical_velocity=True)
+    for k in range(30):
+        t = 0.1 * k
+        for role, v in (("imu", (0.0, 0.0, -9.8, 0.0)), ("attitude", (0.0, 0.0, 0.0)), ("altitude", (100.0,)),
+                        ("pitot", (18.0,))):
+            a.buffers[role].add(t, v)
+        a.buffers["gnss_velocity"].add(t, (10.0 * t, 0.0, 0.0))  # the raw message: no vertical velocity
+        if k < 20:
+            a.buffers["vertical_velocity"].add(t, (t,))
+    sample, missing = a.sample(1.0)
+    assert missing == [] and sample.v_ned[0] == pytest.approx(12.0) and sample.v_ned[2] == pytest.approx(1.0)
+    assert a.ready(1.9) and not a.ready(2.0)  # the down velocity has come up to 1.9 s only
