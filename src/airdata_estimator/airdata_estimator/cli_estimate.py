@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import argparse
 import csv
+import dataclasses
 import pathlib
 import sys
 import time
@@ -26,7 +27,7 @@ import numpy as np
 from .air_data import ALL_COLUMNS, AirDataEstimator
 from .estimators import ESTIMATORS
 from .flightlog import FlightLogError, read_flight_log, read_kinematics
-from .gnss_latency import CONTRADICTS_S, fit_gnss_latencies
+from .gnss_latency import fit_gnss_latencies
 from .settings import load_settings
 
 EXTRA = ("valid", "solver_ok", "iterations", "solve_time_ms")
@@ -65,13 +66,11 @@ def gnss_latency_choice(flight, configured: tuple[float, float],
     used = configured if requested is None else requested
     source = "the config's" if requested is None else "--gnss-latency"
     line = f"{fits.summary()}; using {source} {_pair(used)}"
-    if measured is not None:
-        stds = (fits.horizontal.std_s, fits.vertical.std_s) if fits.split else (fits.all.std_s,) * 2
-        offs = [abs(u - m) for u, m, sd in zip(used, measured, stds) if abs(u - m) > max(CONTRADICTS_S, 3.0 * sd)]
-        if offs:
-            line += (f". WARNING: {max(offs):.3f} s off what the log says ({_pair(measured)}); a latency 0.1 s "
-                     f"off triples alpha's error: set gnss_velocity_latency (and gnss_vertical_velocity_latency) "
-                     f"or rerun with --gnss-latency auto")
+    off = fits.contradiction(used)
+    if off:
+        line += (f". WARNING: {off:.3f} s off what the log says ({_pair(measured)}); a latency 0.1 s "
+                 f"off triples alpha's error: set gnss_velocity_latency (and gnss_vertical_velocity_latency) "
+                 f"or rerun with --gnss-latency auto")
     return used, line
 
 
@@ -98,8 +97,8 @@ def main(args: argparse.Namespace) -> int:
     latency, latency_line = gnss_latency_choice(args.flight, settings.gnss_latencies, args.gnss_latency)
     print(f"estimate: {latency_line}")
     if latency != settings.gnss_latencies:
-        settings = load_settings(args.config, window=args.window, gnss_velocity_latency=latency[0],
-                                 gnss_vertical_velocity_latency=latency[1])
+        settings = dataclasses.replace(settings, gnss_velocity_latency=latency[0],
+                                       gnss_vertical_velocity_latency=latency[1])
     samples, report = read_flight_log(args.flight, rate=settings.rate, gnss_latency=settings.gnss_latencies)
     estimator = AirDataEstimator(args.estimator, settings)
     tmp = out.with_name(out.name + ".partial")

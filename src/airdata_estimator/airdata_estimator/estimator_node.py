@@ -54,6 +54,7 @@ from __future__ import annotations
 
 import collections
 import concurrent.futures
+import dataclasses
 import gc
 import logging
 import math
@@ -177,7 +178,7 @@ class EstimatorNode(Node):
         settings = load_settings(g("config"), window=g("window") or None)
         if self.vertical_source and settings.gnss_vertical_velocity_latency is None:
             # an autopilot's fused velocity is of its own stamp: 0, unless the config says otherwise
-            settings = load_settings(g("config"), window=g("window") or None, gnss_vertical_velocity_latency=0.0)
+            settings = dataclasses.replace(settings, gnss_vertical_velocity_latency=0.0)
         route_messages(_RosLogHandler(self.get_logger()))
         self.settings = settings
         self.estimator_name = g("estimator")

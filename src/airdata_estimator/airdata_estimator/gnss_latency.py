@@ -139,6 +139,58 @@ def _vertex(taus: np.ndarray, mse: np.ndarray, search_s) -> float:
     return float(taus[k] + (0.5 * h * (y0 - y2) / curv if curv > 0.0 else 0.0))
 
 
+def _shift_residuals(t, f_b, euler, v_ned, window_s: float, detrend_s: float,
+                     search_s: tuple[float, float]) -> tuple[np.ndarray, np.ndarray, float]:
+    """The searched latencies (M,; s), the squared detrended residual of each shift, window
+    and NED axis (M, K, 3; (m/s)^2) and the log's step (s): what every axis group's fit
+    (:func:`fit_gnss_latency`) takes. LatencyError where the log is too short."""
+    t = np.asarray(t, float)
+    f_b, euler, v_ned = (np.asarray(x, float) for x in (f_b, euler, v_ned))
+    span = t[-1] - t[0] if t.size else 0.0
+    if t.size < 3 or span < 20.0 * window_s + search_s[1] - search_s[0]:
+        raise LatencyError(f"the log is too short to measure the GNSS latency ({span:.0f} s)")
+    dt = float(np.median(np.diff(t)))
+    if not np.allclose(np.diff(t), dt, atol=1e-6 * dt):
+        grid = t[0] + dt * np.arange(int(math.floor(span / dt + 1e-9)) + 1)
+        euler = np.column_stack([euler[:, :2], np.unwrap(euler[:, 2])])
+        f_b, euler, v_ned = (np.column_stack([np.interp(grid, t, x[:, i]) for i in range(3)])
+                             for x in (f_b, euler, v_ned))
+        t = grid
+    a = kinematic_acceleration(f_b, euler)
+    # the integral of a by trapezoids, so the window integrals are differences of it
+    a_int = np.vstack([np.zeros((1, 3)), np.cumsum(0.5 * (a[1:] + a[:-1]) * dt, axis=0)])
+    n = max(1, int(round(window_s / dt)))
+    shifts = np.arange(int(math.ceil(search_s[0] / dt - 1e-9)), int(math.floor(search_s[1] / dt + 1e-9)) + 1)
+    first = max(0, -shifts[0])
+    start = np.arange(first, t.size - n - max(0, shifts[-1]), n)  # sample index of each window's start
+    acc_change = a_int[start + n] - a_int[start]
+    n_detrend = max(1, int(round(detrend_s / (n * dt))))
+
+    def squared(m: int) -> np.ndarray:
+        e = (v_ned[start + n + m] - v_ned[start + m]) - acc_change
+        return (e - _running_mean(e, n_detrend)) ** 2
+
+    return shifts * dt, np.array([squared(int(m)) for m in shifts]), dt
+
+
+def _fit(taus: np.ndarray, sq_axes: np.ndarray, dt: float, axes: tuple[int, ...], search_s,
+         max_std_s: float) -> LatencyFit:
+    """The fit of ``axes`` from :func:`_shift_residuals`' squared residuals."""
+    sq = sq_axes[:, :, list(axes)].sum(axis=2)  # (shifts, windows): any set of windows' MSE is a mean
+    mse = sq.mean(axis=1)
+    tau = _vertex(taus, mse, search_s)
+    windows = sq.shape[1]
+    std = math.hypot(_block_sandwich_std(taus, sq, tau, max(2, windows // BLOCK_WINDOWS)), RESOLUTION * dt)
+    sigma2 = float(np.min(mse)) / len(axes)  # per axis
+    fit = LatencyFit(tau, std, math.sqrt(sigma2), int(windows), taus, np.sqrt(mse / len(axes)))
+    if std > max_std_s:
+        raise LatencyError(f"the log's accelerations change too little to measure the GNSS latency: "
+                           f"{tau:.3f} +- {std:.3f} s from {windows} windows, a standard deviation above "
+                           f"{max_std_s:g} s; fly turns or pitch changes, or set gnss_velocity_latency from "
+                           f"the receiver's datasheet")
+    return fit
+
+
 def fit_gnss_latency(t: np.ndarray, f_b: np.ndarray, euler: np.ndarray, v_ned: np.ndarray,
                      window_s: float = 1.0, detrend_s: float = 30.0,
                      search_s: tuple[float, float] = (-0.3, 1.0), max_std_s: float = 0.04,
@@ -165,48 +217,8 @@ def fit_gnss_latency(t: np.ndarray, f_b: np.ndarray, euler: np.ndarray, v_ned: n
     (5 and 2 Hz within 0.013 s on four flights); held (zero-order), its latency plus about
     half its period less half a log step, the held velocity's mean lag (5 Hz: +0.03 to
     +0.09 s), which is what the estimator then pairs with; at 2 Hz held, refused."""
-    t = np.asarray(t, float)
-    f_b, euler, v_ned = (np.asarray(x, float) for x in (f_b, euler, v_ned))
-    span = t[-1] - t[0] if t.size else 0.0
-    if t.size < 3 or span < 20.0 * window_s + search_s[1] - search_s[0]:
-        raise LatencyError(f"the log is too short to measure the GNSS latency ({span:.0f} s)")
-    dt = float(np.median(np.diff(t)))
-    if not np.allclose(np.diff(t), dt, atol=1e-6 * dt):
-        grid = t[0] + dt * np.arange(int(math.floor(span / dt + 1e-9)) + 1)
-        euler = np.column_stack([euler[:, :2], np.unwrap(euler[:, 2])])
-        f_b, euler, v_ned = (np.column_stack([np.interp(grid, t, x[:, i]) for i in range(3)])
-                             for x in (f_b, euler, v_ned))
-        t = grid
-    a = kinematic_acceleration(f_b, euler)
-    # the integral of a by trapezoids, so the window integrals are differences of it
-    a_int = np.vstack([np.zeros((1, 3)), np.cumsum(0.5 * (a[1:] + a[:-1]) * dt, axis=0)])
-    n = max(1, int(round(window_s / dt)))
-    shifts = np.arange(int(math.ceil(search_s[0] / dt - 1e-9)), int(math.floor(search_s[1] / dt + 1e-9)) + 1)
-    first = max(0, -shifts[0])
-    start = np.arange(first, t.size - n - max(0, shifts[-1]), n)  # sample index of each window's start
-    acc_change = a_int[start + n] - a_int[start]
-    n_detrend = max(1, int(round(detrend_s / (n * dt))))
-
-    axes = list(axes)
-
-    def residuals(m: int) -> np.ndarray:
-        e = (v_ned[start + n + m] - v_ned[start + m])[:, axes] - acc_change[:, axes]
-        return e - _running_mean(e, n_detrend)
-
-    # squared residual of each window (rows: shifts), so any set of windows' MSE is a mean
-    sq = np.array([np.sum(residuals(int(m)) ** 2, axis=1) for m in shifts])
-    mse = sq.mean(axis=1)
-    tau = _vertex(shifts * dt, mse, search_s)
-    std = math.hypot(_block_sandwich_std(shifts * dt, sq, tau, max(2, start.size // BLOCK_WINDOWS)),
-                     RESOLUTION * dt)
-    sigma2 = float(np.min(mse)) / len(axes)  # per axis
-    fit = LatencyFit(tau, std, math.sqrt(sigma2), int(start.size), shifts * dt, np.sqrt(mse / len(axes)))
-    if std > max_std_s:
-        raise LatencyError(f"the log's accelerations change too little to measure the GNSS latency: "
-                           f"{tau:.3f} +- {std:.3f} s from {start.size} windows, a standard deviation above "
-                           f"{max_std_s:g} s; fly turns or pitch changes, or set gnss_velocity_latency from "
-                           f"the receiver's datasheet")
-    return fit
+    taus, sq_axes, dt = _shift_residuals(t, f_b, euler, v_ned, window_s, detrend_s, search_s)
+    return _fit(taus, sq_axes, dt, axes, search_s, max_std_s)
 
 
 @dataclasses.dataclass(frozen=True)
@@ -227,12 +239,30 @@ class LatencyFits:
         h, v = self.horizontal, self.vertical
         return bool(h and v and abs(h.latency_s - v.latency_s) > max(CONTRADICTS_S, 3.0 * math.hypot(h.std_s, v.std_s)))
 
-    def latencies(self) -> tuple[float, float] | None:
-        """(horizontal, vertical) latency, s, each at least 0: apart where they ``split``, the
-        whole's for both otherwise; None where the whole cannot be told."""
+    def per_axis(self) -> tuple[tuple[float, float], tuple[float, float]] | None:
+        """((horizontal, vertical) latency, their standard deviations), s: apart where they
+        ``split``, the whole's for both otherwise; None where the whole cannot be told."""
+        h, v, a = self.horizontal, self.vertical, self.all
         if self.split:
-            return max(self.horizontal.latency_s, 0.0), max(self.vertical.latency_s, 0.0)
-        return None if self.all is None else (max(self.all.latency_s, 0.0),) * 2
+            return (h.latency_s, v.latency_s), (h.std_s, v.std_s)
+        return None if a is None else ((a.latency_s,) * 2, (a.std_s,) * 2)
+
+    def latencies(self, offset: tuple[float, float] = (0.0, 0.0)) -> tuple[float, float] | None:
+        """(horizontal, vertical) latency, s, each ``offset`` + the fit's (the node's samples
+        are already read the configured latency later) and at least 0; None untold."""
+        p = self.per_axis()
+        return None if p is None else tuple(max(o + x, 0.0) for o, x in zip(offset, p[0]))
+
+    def contradiction(self, given: tuple[float, float], offset: tuple[float, float] = (0.0, 0.0)) -> float:
+        """The largest amount (s) by which the ``given`` (horizontal, vertical) latencies are
+        off the measured ones (:meth:`latencies` with ``offset``) beyond ``CONTRADICTS_S`` and
+        3 standard deviations: what ``estimate`` and the node warn about; 0 where none is."""
+        measured = self.latencies(offset)
+        if measured is None:
+            return 0.0
+        offs = [abs(g - m) for g, m, sd in zip(given, measured, self.per_axis()[1])
+                if abs(g - m) > max(CONTRADICTS_S, 3.0 * sd)]
+        return max(offs, default=0.0)
 
     def summary(self) -> str:
         if self.all is None:
@@ -244,12 +274,18 @@ class LatencyFits:
         return text
 
 
-def fit_gnss_latencies(t, f_b, euler, v_ned, **options) -> LatencyFits:
-    """:func:`fit_gnss_latency` of all three axes, of north and east, and of down."""
+def fit_gnss_latencies(t, f_b, euler, v_ned, window_s: float = 1.0, detrend_s: float = 30.0,
+                       search_s: tuple[float, float] = (-0.3, 1.0), max_std_s: float = 0.04) -> LatencyFits:
+    """:func:`fit_gnss_latency` of all three axes, of north and east, and of down, from one
+    pass over the log (the windows' residuals are the same; only the axes summed differ)."""
+    try:
+        prepared = _shift_residuals(t, f_b, euler, v_ned, window_s, detrend_s, search_s)
+    except LatencyError as exc:
+        return LatencyFits(None, None, None, reason=str(exc))
     fits, reason = [], ""
     for axes in ((0, 1, 2), (0, 1), (2,)):
         try:
-            fits.append(fit_gnss_latency(t, f_b, euler, v_ned, axes=axes, **options))
+            fits.append(_fit(*prepared, axes, search_s, max_std_s))
         except LatencyError as exc:
             fits.append(None)
             reason = reason or str(exc)
@@ -304,21 +340,19 @@ class LatencyMonitor:
         """((horizontal, vertical) latency, their standard deviations), s; None until fitted."""
         if self.fits is None:
             return None
-        f = self.fits
-        left, stds = (((f.horizontal.latency_s, f.vertical.latency_s), (f.horizontal.std_s, f.vertical.std_s))
-                      if f.split else ((f.all.latency_s,) * 2, (f.all.std_s,) * 2))
+        left, stds = self.fits.per_axis()
         return tuple(c + x for c, x in zip(self.configured, left)), stds
 
     def status(self) -> tuple[bool, str]:
         """(warn, message): warn where the measured latencies contradict the configured ones
-        (``CONTRADICTS_S`` and 3 standard deviations)."""
+        (``LatencyFits.contradiction``)."""
         if self.fits is None:
             return False, self.reason
         (total, stds), conf = self.measured, self.configured
         text = (f"GNSS velocity latency {latency_text(total)} +- {latency_text(stds)} s (from {self.fits.all.windows} windows "
                 f"of the samples' own kinematics)")
-        if any(abs(m - c) > max(CONTRADICTS_S, 3.0 * sd) for m, c, sd in zip(total, conf, stds)):
-            h, v = (max(x, 0.0) for x in total)
+        if self.fits.contradiction(conf, offset=conf):
+            h, v = self.fits.latencies(offset=conf)
             fix = f"set gnss_velocity_latency to {h:.2f}" + (
                 f" and gnss_vertical_velocity_latency to {v:.2f}" if f"{h:.2f}" != f"{v:.2f}" else "")
             return True, f"{text}; configured {latency_text(conf)} s: {fix}"

@@ -147,3 +147,16 @@ def test_the_monitor_starts_afresh_after_a_gap():
             monitor.add(t[k], f_b[k], euler[k], v[k])
     monitor.update()
     assert monitor.fits is not None and monitor.fits.all.windows < 150
+
+
+def test_the_monitor_does_not_ask_for_a_latency_below_zero():
+    """A velocity 0.05 s early under a config of 0: the measured latency is below 0, which no
+    config can be, so (as `estimate`, which takes the measured one at least 0) no warning."""
+    t, f_b, euler, v = flight(-0.05, duration=200.0)
+    monitor = LatencyMonitor(configured_s=0.0)
+    for k in range(t.size):
+        monitor.add(t[k], f_b[k], euler[k], v[k])
+    monitor.update()
+    (h, _), _ = monitor.measured
+    assert h == pytest.approx(-0.05, abs=0.015)
+    assert monitor.status()[0] is False and "configured 0.000 s agrees" in monitor.status()[1]
