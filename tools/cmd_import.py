@@ -1,9 +1,15 @@
-"""``airdata import SOURCE PATH --out FLIGHT.csv``: another log format -> the canonical flight
-log (one importer module per source: airdata_estimator/importers/)."""
+"""``airdata import SOURCE PATH --out FLIGHT.csv [--profile P] [-p NAME=VALUE ...]``: another
+log format -> the canonical flight log (one importer module per source:
+airdata_estimator/importers/). ``--profile`` and ``-p`` are the rosbag importer's: the
+estimator node's topic profile and input parameters, under the node's names."""
 from __future__ import annotations
 
 import argparse
 import pathlib
+
+
+class ImportArgumentError(ValueError):
+    user_error = True
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -12,6 +18,32 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("source", help=f"log format: {', '.join(IMPORTERS)}")
     parser.add_argument("path", help="the log (file or folder, as the format has it)")
     parser.add_argument("--out", required=True, help="canonical flight log to write (CSV)")
+    parser.add_argument("--profile", help="rosbag: the topics' profile, auto (default), uav_sim or mavros")
+    parser.add_argument("-p", "--param", action="append", default=[], metavar="NAME=VALUE",
+                        help="rosbag: an input parameter of estimator_node (imu_topic, attitude_topic, "
+                             "attitude_type, gnss_velocity_topic, gnss_velocity_frame, vertical_velocity_topic, "
+                             "pitot_topic, altitude_topic, altitude_type) or air_density, pitot_type "
+                             "(fluid_pressure | vfr_hud), reference_wind_topic; a topic 'none' leaves an optional "
+                             "input out; repeatable")
+
+
+def _options(args: argparse.Namespace, accepted: tuple[str, ...]) -> dict:
+    options = {}
+    if args.profile is not None:
+        options["profile"] = args.profile
+    if args.param:
+        params = {}
+        for item in args.param:
+            name, sep, value = item.partition("=")
+            if not sep or not name.strip():
+                raise ImportArgumentError(f"-p {item}: not NAME=VALUE")
+            params[name.strip()] = value.strip()
+        options["params"] = params
+    given = [k for k in options if k not in accepted]
+    if given:
+        flag = {"profile": "--profile", "params": "-p"}[given[0]]
+        raise ImportArgumentError(f"{flag}: the {args.source} importer takes no {flag}")
+    return options
 
 
 def main(args: argparse.Namespace) -> int:
@@ -19,10 +51,11 @@ def main(args: argparse.Namespace) -> int:
     from airdata_estimator.importers import get_importer
 
     importer = get_importer(args.source)
+    options = _options(args, getattr(importer, "OPTIONS", ()))
     out = pathlib.Path(args.out)
     if out.is_dir() or not out.parent.exists():
         raise FlightLogError(f"cannot write {out}: {'it is a directory' if out.is_dir() else 'no such folder'}")
-    imported = importer.read(args.path)
+    imported = importer.read(args.path, **options)
     rows = write_columns(out, imported.columns)
     print(f"import {args.source}: {args.path} -> {out}: {rows} rows, columns {' '.join(imported.columns)}")
     for note in imported.notes:

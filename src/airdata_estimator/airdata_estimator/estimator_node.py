@@ -84,28 +84,10 @@ from . import route_messages
 from .air_data import AirDataEstimator
 from .estimators import ESTIMATORS
 from .gnss_latency import LatencyMonitor, latency_text
-from .ros_inputs import (SampleAssembler, airspeed_from_differential_pressure, covariance_ned_to_enu, enu_to_ned,
-                         flu_to_frd, ned_to_enu, quaternion_enu_flu_to_euler_ned_frd)
+from .ros_inputs import (INPUT_KEYS, SampleAssembler, airspeed_from_differential_pressure, covariance_ned_to_enu,
+                         enu_to_ned, flu_to_frd, input_config, ned_to_enu, quaternion_enu_flu_to_euler_ned_frd)
 from .samples import rotation_nb
 from .settings import load_settings
-
-PROFILES = {
-    "uav_sim": {
-        "imu_topic": "imu", "attitude_topic": "attitude", "attitude_type": "quaternion_stamped",
-        "gnss_velocity_topic": "gnss/velocity", "gnss_velocity_frame": "enu", "vertical_velocity_topic": "none",
-        "pitot_topic": "pitot/differential_pressure", "altitude_topic": "altitude", "altitude_type": "point_stamped",
-    },
-    "mavros": {
-        "imu_topic": "/mavros/imu/data", "attitude_topic": "/mavros/imu/data", "attitude_type": "imu",
-        "gnss_velocity_topic": "/mavros/global_position/raw/gps_vel", "gnss_velocity_frame": "enu",
-        # raw/gps_vel is GPS_RAW_INT's speed and course: mavros never sets its z. The down velocity
-        # is then the autopilot's fused one (local_position/velocity_local, ENU), as ALFA's log
-        "vertical_velocity_topic": "/mavros/local_position/velocity_local",
-        "pitot_topic": "/mavros/imu/diff_pressure", "altitude_topic": "/mavros/global_position/rel_alt",
-        "altitude_type": "float64",
-    },
-}
-
 
 class ParameterError(ValueError):
     user_error = True
@@ -163,17 +145,12 @@ class EstimatorNode(Node):
         p("altitude_type", "")
         g = lambda name: self.get_parameter(name).value  # noqa: E731
 
-        profile = PROFILES.get(g("profile"))
-        if profile is None:
-            raise ParameterError(f"parameter 'profile' must be one of {', '.join(PROFILES)}, not '{g('profile')}'")
-        self.cfg = {k: (g(k) or v) for k, v in profile.items()}
+        try:
+            self.cfg = input_config(g("profile"), {k: g(k) for k in INPUT_KEYS})
+        except ValueError as exc:
+            raise ParameterError(f"parameter {exc}") from None
         if g("estimator") not in ESTIMATORS:
             raise ParameterError(f"parameter 'estimator' must be one of {', '.join(ESTIMATORS)}")
-        checks = {"attitude_type": ("quaternion_stamped", "imu"), "gnss_velocity_frame": ("enu", "body_flu"),
-                  "altitude_type": ("point_stamped", "float64")}
-        for key, allowed in checks.items():
-            if self.cfg[key] not in allowed:
-                raise ParameterError(f"parameter '{key}' must be one of {', '.join(allowed)}, not '{self.cfg[key]}'")
         self.vertical_source = self.cfg["vertical_velocity_topic"] not in ("", "none")
         settings = load_settings(g("config"), window=g("window") or None)
         if self.vertical_source and settings.gnss_vertical_velocity_latency is None:

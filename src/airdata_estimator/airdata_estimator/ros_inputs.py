@@ -27,6 +27,46 @@ R_FLU_FRD = np.diag([1.0, -1.0, -1.0])  # its own inverse
 
 ROLES = ("imu", "attitude", "gnss_velocity", "pitot", "altitude")
 
+# Where each input role comes from, and its message type or frame: the estimator node's
+# parameters (``<role>_topic``, ``attitude_type``, ``gnss_velocity_frame``, ``altitude_type``)
+# and ``airdata import rosbag``'s ``-p``, one table for both. ``uav_sim``: the simulator node's
+# topics (relative names); ``mavros``: an ArduPilot or PX4 autopilot through mavros.
+PROFILES = {
+    "uav_sim": {
+        "imu_topic": "imu", "attitude_topic": "attitude", "attitude_type": "quaternion_stamped",
+        "gnss_velocity_topic": "gnss/velocity", "gnss_velocity_frame": "enu", "vertical_velocity_topic": "none",
+        "pitot_topic": "pitot/differential_pressure", "altitude_topic": "altitude", "altitude_type": "point_stamped",
+    },
+    "mavros": {
+        "imu_topic": "/mavros/imu/data", "attitude_topic": "/mavros/imu/data", "attitude_type": "imu",
+        "gnss_velocity_topic": "/mavros/global_position/raw/gps_vel", "gnss_velocity_frame": "enu",
+        # raw/gps_vel is GPS_RAW_INT's speed and course: mavros never sets its z. The down velocity
+        # is then the autopilot's fused one (local_position/velocity_local, ENU), as ALFA's log
+        "vertical_velocity_topic": "/mavros/local_position/velocity_local",
+        "pitot_topic": "/mavros/imu/diff_pressure", "altitude_topic": "/mavros/global_position/rel_alt",
+        "altitude_type": "float64",
+    },
+}
+INPUT_KEYS = tuple(PROFILES["uav_sim"])
+INPUT_CHOICES = {"attitude_type": ("quaternion_stamped", "imu"), "gnss_velocity_frame": ("enu", "body_flu"),
+                 "altitude_type": ("point_stamped", "float64")}
+
+
+def input_config(profile: str, overrides=None) -> dict[str, str]:
+    """A profile's topics and types with ``overrides`` (key -> value; "" or None keeps the
+    profile's). ValueError, naming the key, for an unknown profile, key or choice."""
+    if profile not in PROFILES:
+        raise ValueError(f"'profile' must be one of {', '.join(PROFILES)}, not '{profile}'")
+    overrides = dict(overrides or {})
+    unknown = [k for k in overrides if k not in INPUT_KEYS]
+    if unknown:
+        raise ValueError(f"'{unknown[0]}' is not an input parameter (known: {', '.join(INPUT_KEYS)})")
+    cfg = {k: (overrides.get(k) or v) for k, v in PROFILES[profile].items()}
+    for key, allowed in INPUT_CHOICES.items():
+        if cfg[key] not in allowed:
+            raise ValueError(f"'{key}' must be one of {', '.join(allowed)}, not '{cfg[key]}'")
+    return cfg
+
 
 def enu_to_ned(v) -> np.ndarray:
     return R_ENU_NED @ np.asarray(v, dtype=float)

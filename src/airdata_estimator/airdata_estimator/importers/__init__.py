@@ -1,6 +1,7 @@
 """Importers: other log formats -> the canonical flight log (flightlog.py), one module per
-source. Each module has ``DESCRIPTION`` and ``read(path) -> Imported``; add a source by
-writing its module and its row in ``IMPORTERS`` (rosbag2/MCAP, PX4 ULog and ArduPilot
+source. Each module has ``DESCRIPTION`` and ``read(path, **options) -> Imported``, with
+``OPTIONS`` the names of the options it takes (``airdata import``'s ``--profile`` and ``-p``);
+add a source by writing its module and its row in ``IMPORTERS`` (PX4 ULog and ArduPilot
 dataflash logs are natural next ones)."""
 from __future__ import annotations
 
@@ -9,7 +10,7 @@ import importlib
 
 import numpy as np
 
-IMPORTERS = {"alfa": "airdata_estimator.importers.alfa"}
+IMPORTERS = {"alfa": "airdata_estimator.importers.alfa", "rosbag": "airdata_estimator.importers.rosbag"}
 
 
 class ImportError_(ValueError):

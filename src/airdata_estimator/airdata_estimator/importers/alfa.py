@@ -22,7 +22,8 @@ per axis after 60 s; as logged, by 3.5 m/s north (about 165 deg apart).
 
 Time: every topic on the receive clock ``%time`` (ns); t = 0 at the first ``%time`` of
 ``mavros-imu-data_raw``. The 10 Hz grid keeps only instants inside every required topic's
-span and not inside a gap of more than ``MAX_GAP`` s of any of them: nothing extrapolated.
+span and not inside a gap of more than ``MAX_GAP`` s of any of them: nothing extrapolated
+(resample.py, shared with the rosbag importer).
 """
 from __future__ import annotations
 
@@ -30,10 +31,10 @@ import csv
 import pathlib
 
 import numpy as np
-from scipy.spatial.transform import Rotation, Slerp
 
-from ..ros_inputs import R_ENU_NED, R_FLU_FRD
+from ..ros_inputs import R_FLU_FRD
 from . import ImportError_, Imported
+from .resample import MAX_GAP, RATE, clean, covered, euler_at, grid_until, interp
 
 DESCRIPTION = "ALFA dataset folder of mavros CSVs (rostopic echo -p)"
 
@@ -42,8 +43,8 @@ def ardupilot_air_velocity_enu(x, y):
     """The air mass's velocity (east, north) from this log's ``wind_estimation`` twist
     (x, y): the 2018 mavros published the direction the wind comes from (module docstring)."""
     return -np.asarray(x, float), -np.asarray(y, float)
-RATE = 10.0  # Hz
-MAX_GAP = 1.0  # s
+
+
 TOPICS = {  # role -> file-name suffix
     "imu_raw": "mavros-imu-data_raw.csv",
     "imu": "mavros-imu-data.csv",
@@ -81,37 +82,14 @@ def _read(path: pathlib.Path, fields: tuple[str, ...], min_rows: int = 2) -> tup
                     stamp = int(row[it])
                 except (ValueError, IndexError):
                     continue
-                if all(np.isfinite(values)):
-                    times.append(stamp)
-                    rows.append(values)
+                times.append(stamp)
+                rows.append(values)
     except OSError as exc:
         raise ImportError_(f"cannot read {path}: {exc.strerror}") from None
-    t = np.array(times, dtype=np.int64)
-    data = np.array(rows, dtype=float).reshape(-1, len(idx))
-    order = np.argsort(t, kind="stable")
-    t, data = t[order], data[order]
-    keep = np.concatenate([[True], np.diff(t) > 0]) if t.size else np.zeros(0, bool)
-    t, data = t[keep], data[keep]
+    t, data = clean(np.array(times, dtype=np.int64), np.array(rows, dtype=float).reshape(-1, len(idx)))
     if t.size < min_rows:
         raise ImportError_(f"{path}: fewer than {min_rows} usable rows")
     return t, data
-
-
-def _covered(t_src: np.ndarray, grid: np.ndarray) -> np.ndarray:
-    """Grid instants inside the source's span and not inside a gap longer than MAX_GAP."""
-    inside = (grid >= t_src[0]) & (grid <= t_src[-1])
-    right = np.clip(np.searchsorted(t_src, grid), 1, len(t_src) - 1)
-    return inside & (t_src[right] - t_src[right - 1] <= MAX_GAP)
-
-
-def _interp(t_src: np.ndarray, values: np.ndarray, grid: np.ndarray) -> np.ndarray:
-    return np.column_stack([np.interp(grid, t_src, values[:, i]) for i in range(values.shape[1])])
-
-
-def euler_ned_frd(quat_enu_flu: np.ndarray) -> np.ndarray:
-    """(n, 4) quaternions (x, y, z, w) of FLU relative to ENU -> (n, 3) roll, pitch, yaw of FRD relative to NED."""
-    R = R_ENU_NED @ Rotation.from_quat(quat_enu_flu).as_matrix() @ R_FLU_FRD
-    return Rotation.from_matrix(R).as_euler("ZYX")[:, ::-1]
 
 
 def read(folder) -> Imported:
@@ -138,27 +116,27 @@ def read(folder) -> Imported:
         raise ImportError_(f"{paths['imu']}: no orientation in the messages")
     t_att, quat = t_att[good], quat[good] / norms[good, None]
 
-    grid = np.arange(int(np.floor(t_raw[-1] * RATE + 1e-9)) + 1) / RATE
+    grid = grid_until(t_raw[-1])
     ok = np.ones(grid.size, bool)
     for t_src in (t_raw, t_att, t_gps, t_vel, t_air, t_alt):
-        ok &= _covered(t_src, grid)
+        ok &= covered(t_src, grid)
     grid = grid[ok]
     if grid.size < 2:
         raise ImportError_(f"{folder}: the topics do not overlap in time")
 
-    rates = _interp(t_raw, raw[:, 0:3], grid) @ R_FLU_FRD  # R_FLU_FRD is symmetric: rows @ R = (R @ v)^T
-    force = _interp(t_raw, raw[:, 3:6], grid) @ R_FLU_FRD
-    euler = euler_ned_frd(Slerp(t_att, Rotation.from_quat(quat))(grid).as_quat())
-    gps_g = _interp(t_gps, gps, grid)
-    vd = -_interp(t_vel, vel, grid)[:, 0]
+    rates = interp(t_raw, raw[:, 0:3], grid) @ R_FLU_FRD  # R_FLU_FRD is symmetric: rows @ R = (R @ v)^T
+    force = interp(t_raw, raw[:, 3:6], grid) @ R_FLU_FRD
+    euler = euler_at(t_att, quat, grid)
+    gps_g = interp(t_gps, gps, grid)
+    vd = -interp(t_vel, vel, grid)[:, 0]
     cols = {
         "t": grid,
         "fx": force[:, 0], "fy": force[:, 1], "fz": force[:, 2],
         "p": rates[:, 0], "q": rates[:, 1], "r": rates[:, 2],
         "vn": gps_g[:, 1], "ve": gps_g[:, 0], "vd": vd,
         "roll": euler[:, 0], "pitch": euler[:, 1], "yaw": euler[:, 2],
-        "pitot": _interp(t_air, air, grid)[:, 0],
-        "h": _interp(t_alt, alt, grid)[:, 0],
+        "pitot": interp(t_air, air, grid)[:, 0],
+        "h": interp(t_alt, alt, grid)[:, 0],
     }
     notes = [f"{grid.size} rows at {RATE:g} Hz from t = {cols['t'][0]:.1f} to {cols['t'][-1]:.1f} s "
              f"({int((~ok).sum())} grid instants outside a topic's span or inside a gap > {MAX_GAP:g} s left out)",
@@ -176,8 +154,8 @@ def read(folder) -> Imported:
     if wind is not None:
         t_w, w = _read(wind, ("field.twist.linear.x", "field.twist.linear.y"))
         t_w = (t_w - t0_ns) * 1e-9
-        inside = _covered(t_w, grid)
-        east, north = ardupilot_air_velocity_enu(*_interp(t_w, w, grid).T)
+        inside = covered(t_w, grid)
+        east, north = ardupilot_air_velocity_enu(*interp(t_w, w, grid).T)
         cols["ref_wind_n"] = np.where(inside, north, np.nan)
         cols["ref_wind_e"] = np.where(inside, east, np.nan)
         notes.append("ArduPilot's wind estimate in ref_wind_n ref_wind_e (NED, velocity of the air; the 2018 "
