@@ -1,7 +1,8 @@
 """``airdata import SOURCE PATH --out FLIGHT.csv [--profile P] [-p NAME=VALUE ...]``: another
 log format -> the canonical flight log (one importer module per source:
-airdata_estimator/importers/). ``--profile`` and ``-p`` are the rosbag importer's: the
-estimator node's topic profile and input parameters, under the node's names."""
+airdata_estimator/importers/). ``--profile`` is the rosbag importer's (the estimator node's
+topic profile); ``-p`` the rosbag importer's (the node's input parameters, under the node's
+names) and the px4 importer's (air_density, pitot)."""
 from __future__ import annotations
 
 import argparse
@@ -24,7 +25,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                              "attitude_type, gnss_velocity_topic, gnss_velocity_frame, vertical_velocity_topic, "
                              "pitot_topic, altitude_topic, altitude_type) or air_density, pitot_type "
                              "(fluid_pressure | vfr_hud), reference_wind_topic; a topic 'none' leaves an optional "
-                             "input out; repeatable")
+                             "input out. px4: air_density, pitot (differential_pressure | airspeed). Repeatable")
 
 
 def _options(args: argparse.Namespace, accepted: tuple[str, ...]) -> dict:

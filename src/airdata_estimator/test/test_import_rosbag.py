@@ -186,7 +186,8 @@ def test_the_mavros_profile_found_by_itself(tmp_path, offset_s):
     path = write_bag(tmp_path / "m", "mcap", mavros_topics(clock_offset_ns=int(offset_s * 1e9)))
     imported = _import(path)
     cols = imported.columns
-    assert imported.notes[0].startswith("profile mavros: imu /mavros/imu/data")
+    assert imported.notes[0].startswith("profile mavros: imu /mavros/imu/data (151 msgs, 50.0 Hz)")
+    assert not any("WARNING" in n for n in imported.notes), imported.notes
     np.testing.assert_allclose(cols["vn"], 15.0, atol=1e-9)
     np.testing.assert_allclose(cols["ve"], -2.0, atol=1e-9)
     np.testing.assert_allclose(cols["vd"], -0.7, atol=1e-9)  # from velocity_local, not gps_vel's 0
@@ -292,6 +293,8 @@ def test_the_alfa_flight_as_a_bag_imports_as_the_csv_importer_does(tmp_path):
     bag = _import(alfa_as_mavros_bag(tmp_path / "alfa"), profile="mavros",
                   params={"imu_topic": "/mavros/imu/data_raw", "attitude_topic": "/mavros/imu/data"}).columns
     csv_cols = get_importer("alfa").read(ALFA).columns
+    slow = _import(tmp_path / "alfa", profile="mavros")  # the profile's imu/data: ALFA logged it at 2.5 Hz
+    assert any(n.startswith("WARNING: the IMU topic /mavros/imu/data has 2.5 Hz") for n in slow.notes), slow.notes
     # the same instants (the bag's grid also starts at the first data_raw stamp)
     np.testing.assert_allclose(bag["t"], csv_cols["t"], atol=1e-9)
     for key in ("fx", "fy", "fz", "p", "q", "r", "vn", "ve", "vd", "roll", "pitch", "yaw", "h", "ref_wind_n",

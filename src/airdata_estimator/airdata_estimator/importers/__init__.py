@@ -1,8 +1,8 @@
 """Importers: other log formats -> the canonical flight log (flightlog.py), one module per
 source. Each module has ``DESCRIPTION`` and ``read(path, **options) -> Imported``, with
 ``OPTIONS`` the names of the options it takes (``airdata import``'s ``--profile`` and ``-p``);
-add a source by writing its module and its row in ``IMPORTERS`` (PX4 ULog and ArduPilot
-dataflash logs are natural next ones)."""
+add a source by writing its module and its row in ``IMPORTERS`` (ArduPilot's dataflash
+logs are the natural next one). Every importer builds its grid with resample.py."""
 from __future__ import annotations
 
 import dataclasses
@@ -10,7 +10,8 @@ import importlib
 
 import numpy as np
 
-IMPORTERS = {"alfa": "airdata_estimator.importers.alfa", "rosbag": "airdata_estimator.importers.rosbag"}
+IMPORTERS = {"alfa": "airdata_estimator.importers.alfa", "rosbag": "airdata_estimator.importers.rosbag",
+             "px4": "airdata_estimator.importers.px4"}
 
 
 class ImportError_(ValueError):

@@ -62,3 +62,58 @@ def euler_at(t_att: np.ndarray, quat_enu_flu: np.ndarray, grid: np.ndarray) -> n
     """The attitude at ``grid`` (inside [t_att[0], t_att[-1]]): (n, 3) roll, pitch, yaw (NED/FRD,
     rad) by slerp of the (m, 4) quaternions (x, y, z, w, FLU relative to ENU) stamped ``t_att``."""
     return euler_ned_frd(Slerp(t_att, Rotation.from_quat(quat_enu_flu))(grid).as_quat())
+
+
+_ENU_NED, _FLU_FRD = Rotation.from_matrix(R_ENU_NED), Rotation.from_matrix(R_FLU_FRD)
+
+
+def quaternion_ned_frd(quat_enu_flu: np.ndarray) -> np.ndarray:
+    """(n, 4) quaternions (x, y, z, w) of FLU relative to ENU (ROS) -> of FRD relative to NED (PX4's
+    frames, the estimator's)."""
+    return (_ENU_NED * Rotation.from_quat(quat_enu_flu) * _FLU_FRD).as_quat()
+
+
+Series = tuple  # (t (n,) s, values (n, k)): one topic's stamped values, cleaned
+
+
+def assemble(imu: Series, attitude: Series, velocity: Series, altitude: Series, vertical: Series | None = None,
+             pitot: Series | None = None, wind: Series | None = None) -> tuple[dict[str, np.ndarray], list[str]]:
+    """The canonical flight log's columns on the grid, from series already in the estimator's
+    frames: ``imu`` (n, 6) specific force (m/s^2) then rates (rad/s), FRD; ``attitude`` (n, 4)
+    quaternions (x, y, z, w) of FRD relative to NED, by slerp; ``velocity`` (n, 3) over ground,
+    NED, m/s; ``altitude`` (n, 1) m; optional ``vertical`` (n, 1) the down velocity from its own
+    source, m/s; ``pitot`` (n, 1) the reading, m/s; ``wind`` (n, 2) a reference wind, north and
+    east, m/s (``ref_wind_n ref_wind_e``). The grid covers where every required series (and
+    ``vertical``) has data; the pitot and the wind are NaN where they have none (a pitot dropout
+    is not a hole in the log). Returns the columns and notes for the user."""
+    required = [imu, attitude, velocity, altitude] + ([vertical] if vertical is not None else [])
+    grid = grid_until(max(s[0][-1] for s in required))
+    ok = np.ones(grid.size, bool)
+    for t_src, _ in required:
+        ok &= covered(t_src, grid)
+    dropped, grid = int((~ok).sum()), grid[ok]
+    if grid.size < 2:
+        raise ValueError("the required inputs do not overlap in time")
+    f = interp(imu[0], imu[1], grid)
+    euler = Slerp(attitude[0], Rotation.from_quat(attitude[1]))(grid).as_euler("ZYX")[:, ::-1]
+    v = interp(velocity[0], velocity[1], grid)
+    if vertical is not None:
+        v[:, 2] = interp(vertical[0], vertical[1], grid)[:, 0]
+    cols = {"t": grid, "fx": f[:, 0], "fy": f[:, 1], "fz": f[:, 2], "p": f[:, 3], "q": f[:, 4], "r": f[:, 5],
+            "vn": v[:, 0], "ve": v[:, 1], "vd": v[:, 2], "roll": euler[:, 0], "pitch": euler[:, 1],
+            "yaw": euler[:, 2], "pitot": np.full(grid.size, np.nan), "h": interp(altitude[0], altitude[1], grid)[:, 0]}
+    notes = [f"{grid.size} rows at {RATE:g} Hz from t = {grid[0]:.1f} to {grid[-1]:.1f} s ({dropped} grid instants "
+             f"outside a required input's span or inside a gap > {MAX_GAP:g} s left out)"]
+    if pitot is not None and pitot[0].size >= 2:
+        has = covered(pitot[0], grid)
+        cols["pitot"] = np.where(has, interp(pitot[0], pitot[1], grid)[:, 0], np.nan)
+        if not has.all():
+            notes.append(f"pitot empty on {int((~has).sum())} rows (no reading within a gap of {MAX_GAP:g} s): "
+                         "the estimator runs without it there")
+    else:
+        notes.append("no pitot readings: the pitot column is empty (the estimator runs without it)")
+    if wind is not None and wind[0].size >= 2:
+        has = covered(wind[0], grid)
+        w = interp(wind[0], wind[1], grid)
+        cols["ref_wind_n"], cols["ref_wind_e"] = np.where(has, w[:, 0], np.nan), np.where(has, w[:, 1], np.nan)
+    return cols, notes

@@ -45,7 +45,7 @@ from scipy.spatial.transform import Rotation, Slerp
 from ..ros_inputs import (INPUT_KEYS, PROFILES, R_ENU_NED, R_FLU_FRD, airspeed_from_differential_pressure,
                           input_config)
 from . import ImportError_, Imported
-from .resample import MAX_GAP, RATE, clean, covered, euler_at, grid_until, interp
+from .resample import RATE, assemble, clean, covered, quaternion_ned_frd
 
 DESCRIPTION = "ROS 2 bag (folder, .mcap or .db3) or ROS 1 .bag: the estimator node's topics (--profile, -p)"
 OPTIONS = ("profile", "params")
@@ -242,7 +242,7 @@ def read(path, profile: str = "auto", params: dict[str, str] | None = None, prog
     rates = {role: _rate(rows[role]) for role in wanted}
     notes = [f"profile {name}: " + ", ".join(f"{role} {topic} ({len(rows[role])} msgs, {rates[role]:.1f} Hz)"
                                              for role, topic in wanted.items())]
-    if rates["imu"] < RATE:
+    if rates["imu"] < 0.9 * RATE:  # (a 10 Hz IMU is the grid's rate: 9.9999 Hz is not slow)
         notes.append(f"WARNING: the IMU topic {wanted['imu']} has {rates['imu']:.1f} Hz, less than the estimator's "
                      f"{RATE:g} Hz: its specific force and rates are interpolated between messages (a faster IMU "
                      "topic, -p imu_topic=..., e.g. mavros' /mavros/imu/data_raw, is better)")
@@ -268,47 +268,24 @@ def read(path, profile: str = "auto", params: dict[str, str] | None = None, prog
         inside = (t_vel >= t_att[0]) & (t_vel <= t_att[-1]) & covered(t_att, t_vel)
         t_vel, vel = t_vel[inside], vel[inside]
         vel = Slerp(t_att, Rotation.from_quat(quat))(t_vel).apply(vel)  # FLU -> ENU
-    vel = vel @ R_ENU_NED  # ENU -> NED (symmetric: rows @ R = (R @ v)^T)
-    t_alt, alt = _series(rows["altitude"], t0_ns)
-    series = [t_imu, t_att, t_vel, t_alt]
+    optional = {}
     if "vertical_velocity" in wanted:
         t_vd, vd = _series(rows["vertical_velocity"], t0_ns)
-        series.append(t_vd)
-    grid = grid_until(max(t[-1] for t in series))
-    ok = np.ones(grid.size, bool)
-    for t_src in series:
-        ok &= covered(t_src, grid)
-    grid_all = grid.size
-    grid = grid[ok]
-    if grid.size < 2:
-        raise ImportError_(f"{path}: the required topics do not overlap in time")
-
-    force = interp(t_imu, imu[:, 0:3], grid) @ R_FLU_FRD
-    rates = interp(t_imu, imu[:, 3:6], grid) @ R_FLU_FRD
-    euler = euler_at(t_att, quat, grid)
-    v = interp(t_vel, vel, grid)
-    if "vertical_velocity" in wanted:
-        v[:, 2] = -interp(t_vd, vd[:, 2:3], grid)[:, 0]  # ENU up -> NED down
-    cols = {"t": grid, "fx": force[:, 0], "fy": force[:, 1], "fz": force[:, 2],
-            "p": rates[:, 0], "q": rates[:, 1], "r": rates[:, 2], "vn": v[:, 0], "ve": v[:, 1], "vd": v[:, 2],
-            "roll": euler[:, 0], "pitch": euler[:, 1], "yaw": euler[:, 2],
-            "pitot": np.full(grid.size, np.nan), "h": interp(t_alt, alt, grid)[:, 0]}
-    notes.insert(1, f"{grid.size} rows at {RATE:g} Hz from t = {grid[0]:.1f} to {grid[-1]:.1f} s ({grid_all - grid.size} "
-                    f"grid instants outside a required topic's span or inside a gap > {MAX_GAP:g} s left out)")
-    if "pitot" in wanted and len(rows["pitot"]) >= 2:
-        t_p, p = _series(rows["pitot"], t0_ns)
-        has = covered(t_p, grid)
-        cols["pitot"] = np.where(has, interp(t_p, p, grid)[:, 0], np.nan)
-        if not has.all():
-            notes.append(f"pitot empty on {int((~has).sum())} rows (no message within a gap of {MAX_GAP:g} s): "
-                         "the estimator runs without it there")
-    else:
-        notes.append("no pitot messages: the pitot column is empty (the estimator runs without it)")
-    if "reference_wind" in wanted and len(rows["reference_wind"]) >= 2:
+        optional["vertical"] = (t_vd, -vd[:, 2:3])  # ENU up -> NED down
+    if "pitot" in wanted:
+        optional["pitot"] = _series(rows["pitot"], t0_ns)
+    if "reference_wind" in wanted:
         t_w, w = _series(rows["reference_wind"], t0_ns)
-        has = covered(t_w, grid)
-        wn = interp(t_w, w, grid) @ R_ENU_NED
-        cols["ref_wind_n"], cols["ref_wind_e"] = np.where(has, wn[:, 0], np.nan), np.where(has, wn[:, 1], np.nan)
+        optional["wind"] = (t_w, (w @ R_ENU_NED)[:, :2])
+    try:
+        cols, grid_notes = assemble(
+            (t_imu, np.hstack([imu[:, 0:3] @ R_FLU_FRD, imu[:, 3:6] @ R_FLU_FRD])),  # (R_FLU_FRD is symmetric)
+            (t_att, quaternion_ned_frd(quat)), (t_vel, vel @ R_ENU_NED), _series(rows["altitude"], t0_ns), **optional)
+    except ValueError as exc:
+        raise ImportError_(f"{path}: {exc}") from None
+    notes[1:1] = grid_notes[:1]
+    notes += grid_notes[1:]
+    if "ref_wind_n" in cols:
         notes.append(f"reference wind from {wanted['reference_wind']} in ref_wind_n ref_wind_e (NED, the air's "
                      "velocity; no estimator reads them)")
         if topics[wanted["reference_wind"]] == TWIST:

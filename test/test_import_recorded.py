@@ -1,0 +1,152 @@
+"""Recorded flights in the autopilots' formats import to the flight ``simulate`` logs: a bag of
+the simulator node's topics recorded live (serialised by rclpy, as ``ros2 bag record`` stores
+them), and a PX4 ULog written from a simulated flight (its values as float32, as PX4 logs
+them), on which ``estimate`` is as accurate as on the original log; bad input to ``import``
+is one line and exit code 2."""
+from __future__ import annotations
+
+import csv
+import importlib.util
+import json
+import subprocess
+import time
+
+import numpy as np
+import pytest
+
+from test_cli import ROOT, airdata
+
+DURATION = 30.0
+SEED = 4
+TOPICS = {"imu": "sensor_msgs/msg/Imu", "attitude": "geometry_msgs/msg/QuaternionStamped",
+          "gnss/velocity": "geometry_msgs/msg/TwistStamped", "pitot/differential_pressure": "sensor_msgs/msg/FluidPressure",
+          "altitude": "geometry_msgs/msg/PointStamped"}
+
+
+def _record(launch, ros, path):
+    """Record the simulator node's sensor topics into a ROS 2 bag (MCAP) as they arrive."""
+    from geometry_msgs.msg import PointStamped, QuaternionStamped, TwistStamped
+    from rclpy.qos import QoSProfile, ReliabilityPolicy
+    from rosbags.rosbag2 import StoragePlugin, Writer
+    from rosbags.typesys import Stores, get_typestore
+    from sensor_msgs.msg import FluidPressure, Imu
+
+    classes = {"imu": Imu, "attitude": QuaternionStamped, "gnss/velocity": TwistStamped,
+               "pitot/differential_pressure": FluidPressure, "altitude": PointStamped}
+    received: list = []
+    deep = QoSProfile(depth=500, reliability=ReliabilityPolicy.BEST_EFFORT)
+    for name, cls in classes.items():  # raw: the CDR bytes as the middleware delivered them
+        ros.node.create_subscription(cls, name, lambda data, n=name: received.append((n, time.time_ns(), data)),
+                                     deep, raw=True)
+    from rosgraph_msgs.msg import Clock
+    ros.node.create_subscription(Clock, "/clock", lambda m: None, 10)  # wait_for_subscribers counts /clock too
+    proc = launch.run("uav_sim", "sim_node", "--ros-args", "-p", "real_time_factor:=10.0", "-p", f"seed:={SEED}",
+                      "-p", "sensors:=realistic", "-p", f"duration:={DURATION}", "-p", "shutdown_at_end:=true",
+                      "-p", "wait_for_subscribers:=1")
+    ros.spin_until(lambda: proc.returncode is not None, timeout=60.0, what="the simulator to end its flight")
+    ros.spin_for(0.5)
+    ts = get_typestore(Stores.ROS2_JAZZY)
+    with Writer(path, version=9, storage_plugin=StoragePlugin.MCAP) as writer:
+        conns = {name: writer.add_connection("/" + name, TOPICS[name], typestore=ts) for name in TOPICS}
+        for name, t_ns, data in received:
+            writer.write(conns[name], t_ns, data)
+    return {name: sum(1 for r in received if r[0] == name) for name in TOPICS}
+
+
+def _columns(path) -> dict[str, np.ndarray]:
+    with open(path, newline="") as fh:
+        rows = list(csv.DictReader(fh))
+    return {k: np.array([float(r[k]) for r in rows]) for k in rows[0]}
+
+
+def _package_test(name: str):
+    """A helper module of the estimator package's tests (its ULog writer), loaded by path."""
+    spec = importlib.util.spec_from_file_location(name, ROOT / "src" / "airdata_estimator" / "test" / f"{name}.py")
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+def test_a_px4_log_of_a_simulated_flight_is_its_flight_log(tmp_path):
+    """A 150 s realistic-sensor flight as PX4 would log it: sensor_combined (FRD), vehicle_attitude
+    (q w, x, y, z FRD -> NED), vehicle_gps_position (NED), differential_pressure (0.5 rho u|u|),
+    vehicle_local_position (z down) and EKF2's wind (here the true wind, what no estimator reads);
+    boot time 12 s before the flight. Imported, it is the logged flight to float32's digits, and
+    the MHE's errors on it are the original log's."""
+    from scipy.spatial.transform import Rotation
+
+    px4 = _package_test("test_import_px4")
+    logged = tmp_path / "logged.csv"
+    s = airdata("simulate", "--scenario", "paper", "--seed", "5", "--sensors", "realistic", "--duration", "150",
+                "--out", str(logged))
+    assert s.returncode == 0, s.stderr
+    f = _columns(logged)
+    us = (12_000_000 + np.round(f["t"] * 1e6)).astype(int).tolist()
+    quat = np.roll(Rotation.from_euler("ZYX", np.column_stack([f["yaw"], f["pitch"], f["roll"]])).as_quat(), 1, axis=1)
+    topics = {
+        "sensor_combined": (px4.SENSOR_COMBINED, [(u, f["p"][i], f["q"][i], f["r"][i], 0, 0, f["fx"][i], f["fy"][i],
+                                                   f["fz"][i]) for i, u in enumerate(us)]),
+        "vehicle_attitude": (px4.ATTITUDE, [(u, u, *quat[i]) for i, u in enumerate(us)]),
+        "vehicle_gps_position": (px4.GPS, [(u, f["vn"][i], f["ve"][i], f["vd"][i], True) for i, u in enumerate(us)]),
+        "differential_pressure": (px4.DPRES, [(u, u, 0.5 * 1.225 * f["pitot"][i] * abs(f["pitot"][i]))
+                                              for i, u in enumerate(us)]),
+        "vehicle_local_position": (px4.LOCAL, [(u, True, -f["h"][i], 0.0) for i, u in enumerate(us)]),
+        "wind": (px4.WIND, [(u, f["true_wind_s_n"][i], f["true_wind_s_e"][i]) for i, u in enumerate(us)]),
+    }
+    ulg, imported = px4.write_ulog(tmp_path / "flight.ulg", topics), tmp_path / "imported.csv"
+    r = airdata("import", "px4", str(ulg), "--out", str(imported))
+    assert r.returncode == 0, r.stderr
+    a = _columns(imported)
+    np.testing.assert_allclose(a["t"], f["t"], atol=1e-9)
+    for key in ("fx", "fy", "fz", "p", "q", "r", "vn", "ve", "vd", "roll", "pitch", "yaw", "pitot", "h"):
+        np.testing.assert_allclose(a[key], f[key], rtol=2e-6, atol=2e-6, err_msg=key)  # float32: 6e-8 relative
+    np.testing.assert_allclose(a["ref_wind_n"], f["true_wind_s_n"], atol=1e-5)
+    errors = {}
+    for name, log in (("logged", logged), ("imported", imported)):
+        est, metrics = tmp_path / f"{name}.est.csv", tmp_path / f"{name}.json"
+        e = airdata("estimate", str(log), "--config", "real", "--out", str(est))
+        assert e.returncode == 0, e.stderr
+        v = airdata("evaluate", str(est), "--truth", str(logged), "--json", str(metrics))
+        assert v.returncode == 0, v.stderr
+        errors[name] = json.loads(metrics.read_text())["rmse"]
+    print("RMSE on the logged / the imported PX4 log:", {k: (round(errors["logged"][k], 4), round(errors["imported"][k], 4))
+                                                       for k in ("airspeed_mps", "alpha_aero_deg", "wind_n_mps")})
+    for key in ("airspeed_mps", "alpha_aero_deg", "wind_n_mps", "wind_e_mps"):
+        assert errors["imported"][key] == pytest.approx(errors["logged"][key], rel=0.02, abs=1e-3), (key, errors)
+
+
+def test_a_recorded_bag_of_the_simulator_is_its_flight_log(launch, ros, tmp_path):
+    counts = _record(launch, ros, tmp_path / "flight_bag")
+    expected = int(DURATION * 10) + 1  # 10 Hz from t = 0, both ends
+    assert all(n == expected for n in counts.values()), counts  # nothing lost on the way
+    out, logged = tmp_path / "imported.csv", tmp_path / "logged.csv"
+    r = airdata("import", "rosbag", str(tmp_path / "flight_bag"), "--out", str(out))
+    assert r.returncode == 0, r.stderr
+    assert "profile uav_sim: imu /imu (301 msgs, 10.0 Hz), attitude /attitude (301 msgs, 10.0 Hz)" in r.stdout, r.stdout
+    assert "WARNING" not in r.stdout, r.stdout
+    s = airdata("simulate", "--scenario", "paper", "--seed", str(SEED), "--sensors", "realistic",
+                "--duration", str(DURATION), "--out", str(logged))
+    assert s.returncode == 0, s.stderr
+    a, b = _columns(out), _columns(logged)
+    np.testing.assert_allclose(a["t"], b["t"], atol=1e-9)
+    for key in ("fx", "fy", "fz", "p", "q", "r", "vn", "ve", "vd", "roll", "pitch", "yaw", "pitot", "h"):
+        # the same readings: the CSV's printed digits are the only difference
+        np.testing.assert_allclose(a[key], b[key], atol=1e-6, rtol=1e-9, err_msg=key)
+    assert not any(k.startswith("true_") for k in a)  # the truth topics are never imported
+    est = tmp_path / "est.csv"
+    e = airdata("estimate", str(out), "--config", "real", "--out", str(est))
+    assert e.returncode == 0 and np.all(np.isfinite(_columns(est)["airspeed"])), e.stderr
+
+
+@pytest.mark.parametrize("args, message", [
+    (("import", "rosbag", "nosuch_bag", "--out", "x.csv"), "nosuch_bag: no such file or folder"),
+    (("import", "alfa", "somewhere", "--profile", "mavros", "--out", "x.csv"),
+     "--profile: the alfa importer takes no --profile"),
+    (("import", "rosbag", "somewhere", "-p", "imu_topic", "--out", "x.csv"), "-p imu_topic: not NAME=VALUE"),
+    (("import", "px4", "flight.ulg", "--profile", "mavros", "--out", "x.csv"),
+     "--profile: the px4 importer takes no --profile"),
+    (("import", "px4", "nosuch.ulg", "--out", "x.csv"), "nosuch.ulg: no such file (give a PX4 .ulg log)"),
+])
+def test_import_bad_input(tmp_path, args, message):
+    result = subprocess.run([str(ROOT / "airdata"), *args], capture_output=True, text=True, timeout=120, cwd=tmp_path)
+    assert result.returncode == 2 and message in result.stderr and "Traceback" not in result.stderr, result.stderr
