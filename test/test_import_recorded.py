@@ -1,8 +1,8 @@
 """Recorded flights in the autopilots' formats import to the flight ``simulate`` logs: a bag of
 the simulator node's topics recorded live (serialised by rclpy, as ``ros2 bag record`` stores
-them), and a PX4 ULog written from a simulated flight (its values as float32, as PX4 logs
-them), on which ``estimate`` is as accurate as on the original log; bad input to ``import``
-is one line and exit code 2."""
+them), and a PX4 ULog and an ArduPilot dataflash log written from a simulated flight (at the
+precision those logs keep), on which ``estimate`` is as accurate as on the original log; bad
+input to ``import`` is one line and exit code 2."""
 from __future__ import annotations
 
 import csv
@@ -67,21 +67,14 @@ def _package_test(name: str):
     return module
 
 
-def test_a_px4_log_of_a_simulated_flight_is_its_flight_log(tmp_path):
-    """A 150 s realistic-sensor flight as PX4 would log it: sensor_combined (FRD), vehicle_attitude
-    (q w, x, y, z FRD -> NED), vehicle_gps_position (NED), differential_pressure (0.5 rho u|u|),
-    vehicle_local_position (z down) and EKF2's wind (here the true wind, what no estimator reads);
-    boot time 12 s before the flight. Imported, it is the logged flight to float32's digits, and
-    the MHE's errors on it are the original log's."""
+def _as_px4_log(f: dict, path):
+    """The flight as PX4 would log it: sensor_combined (FRD), vehicle_attitude (q w, x, y, z FRD ->
+    NED), vehicle_gps_position (NED), differential_pressure (0.5 rho u|u|), vehicle_local_position
+    (z down) and EKF2's wind (here the true steady wind, which no estimator reads); float32."""
     from scipy.spatial.transform import Rotation
 
     px4 = _package_test("test_import_px4")
-    logged = tmp_path / "logged.csv"
-    s = airdata("simulate", "--scenario", "paper", "--seed", "5", "--sensors", "realistic", "--duration", "150",
-                "--out", str(logged))
-    assert s.returncode == 0, s.stderr
-    f = _columns(logged)
-    us = (12_000_000 + np.round(f["t"] * 1e6)).astype(int).tolist()
+    us = (12_000_000 + np.round(f["t"] * 1e6)).astype(int).tolist()  # boot 12 s before the flight
     quat = np.roll(Rotation.from_euler("ZYX", np.column_stack([f["yaw"], f["pitch"], f["roll"]])).as_quat(), 1, axis=1)
     topics = {
         "sensor_combined": (px4.SENSOR_COMBINED, [(u, f["p"][i], f["q"][i], f["r"][i], 0, 0, f["fx"][i], f["fy"][i],
@@ -93,13 +86,53 @@ def test_a_px4_log_of_a_simulated_flight_is_its_flight_log(tmp_path):
         "vehicle_local_position": (px4.LOCAL, [(u, True, -f["h"][i], 0.0) for i, u in enumerate(us)]),
         "wind": (px4.WIND, [(u, f["true_wind_s_n"][i], f["true_wind_s_e"][i]) for i, u in enumerate(us)]),
     }
-    ulg, imported = px4.write_ulog(tmp_path / "flight.ulg", topics), tmp_path / "imported.csv"
-    r = airdata("import", "px4", str(ulg), "--out", str(imported))
+    return px4.write_ulog(path / "flight.ulg", topics)
+
+
+def _as_ardupilot_log(f: dict, path):
+    """The flight as ArduPlane would log it: IMU (FRD), ATT (centidegrees: ArduPilot's 0.01 deg),
+    GPS (ground speed, course, VZ down; a 3D fix), ARSP (DiffPress), POS (RelHomeAlt), XKF2 (here
+    the true steady wind, which no estimator reads)."""
+    ap = _package_test("test_import_ardupilot")
+    msgs = []
+    for i, t in enumerate(f["t"]):
+        us = 12_000_000 + int(round(t * 1e6))
+        msgs.append(("IMU", {"TimeUS": us, "GyrX": f["p"][i], "GyrY": f["q"][i], "GyrZ": f["r"][i], "AccX": f["fx"][i],
+                             "AccY": f["fy"][i], "AccZ": f["fz"][i]}))
+        msgs.append(("ATT", {"TimeUS": us, "Roll": np.degrees(f["roll"][i]), "Pitch": np.degrees(f["pitch"][i]),
+                             "Yaw": np.degrees(f["yaw"][i]) % 360.0}))
+        msgs.append(("GPS", {"TimeUS": us, "Status": 3, "Spd": float(np.hypot(f["vn"][i], f["ve"][i])),
+                             "GCrs": float(np.degrees(np.arctan2(f["ve"][i], f["vn"][i])) % 360.0), "VZ": f["vd"][i]}))
+        msgs.append(("ARSP", {"TimeUS": us, "DiffPress": 0.5 * 1.225 * f["pitot"][i] * abs(f["pitot"][i])}))
+        msgs.append(("POS", {"TimeUS": us, "RelHomeAlt": f["h"][i]}))
+        msgs.append(("XKF2", {"TimeUS": us, "VWN": f["true_wind_s_n"][i], "VWE": f["true_wind_s_e"][i]}))
+    return ap.write_bin(path / "flight.bin", msgs)
+
+
+@pytest.mark.parametrize("source, write, angle_tol, speed_tol", [
+    ("px4", _as_px4_log, 2e-6, 2e-6),
+    ("ardupilot", _as_ardupilot_log, 1e-4, 2e-5),  # its course in float32 degrees: 2e-5 deg x 18 m/s
+])
+def test_an_autopilot_log_of_a_simulated_flight_is_its_flight_log(tmp_path, source, write, angle_tol, speed_tol):
+    """A 150 s realistic-sensor flight written as the autopilot logs it, then imported: the logged
+    flight to the log's own precision (float32; ArduPilot's attitude in 0.01 deg), and the MHE's
+    errors on it those on the original log."""
+    logged = tmp_path / "logged.csv"
+    s = airdata("simulate", "--scenario", "paper", "--seed", "5", "--sensors", "realistic", "--duration", "150",
+                "--out", str(logged))
+    assert s.returncode == 0, s.stderr
+    f = _columns(logged)
+    log_file, imported = write(f, tmp_path), tmp_path / "imported.csv"
+    r = airdata("import", source, str(log_file), "--out", str(imported))
     assert r.returncode == 0, r.stderr
     a = _columns(imported)
     np.testing.assert_allclose(a["t"], f["t"], atol=1e-9)
-    for key in ("fx", "fy", "fz", "p", "q", "r", "vn", "ve", "vd", "roll", "pitch", "yaw", "pitot", "h"):
+    for key in ("fx", "fy", "fz", "p", "q", "r", "vd", "pitot", "h"):
         np.testing.assert_allclose(a[key], f[key], rtol=2e-6, atol=2e-6, err_msg=key)  # float32: 6e-8 relative
+    for key in ("vn", "ve"):
+        np.testing.assert_allclose(a[key], f[key], rtol=2e-6, atol=speed_tol, err_msg=key)
+    for key in ("roll", "pitch", "yaw"):
+        np.testing.assert_allclose(np.angle(np.exp(1j * (a[key] - f[key]))), 0.0, atol=angle_tol, err_msg=key)
     np.testing.assert_allclose(a["ref_wind_n"], f["true_wind_s_n"], atol=1e-5)
     errors = {}
     for name, log in (("logged", logged), ("imported", imported)):
@@ -109,8 +142,9 @@ def test_a_px4_log_of_a_simulated_flight_is_its_flight_log(tmp_path):
         v = airdata("evaluate", str(est), "--truth", str(logged), "--json", str(metrics))
         assert v.returncode == 0, v.stderr
         errors[name] = json.loads(metrics.read_text())["rmse"]
-    print("RMSE on the logged / the imported PX4 log:", {k: (round(errors["logged"][k], 4), round(errors["imported"][k], 4))
-                                                       for k in ("airspeed_mps", "alpha_aero_deg", "wind_n_mps")})
+    print(f"RMSE on the logged / the imported {source} log:", {
+        k: (round(errors["logged"][k], 4), round(errors["imported"][k], 4)) for k in ("airspeed_mps", "alpha_aero_deg",
+                                                                                     "wind_n_mps")})
     for key in ("airspeed_mps", "alpha_aero_deg", "wind_n_mps", "wind_e_mps"):
         assert errors["imported"][key] == pytest.approx(errors["logged"][key], rel=0.02, abs=1e-3), (key, errors)
 
@@ -146,6 +180,7 @@ def test_a_recorded_bag_of_the_simulator_is_its_flight_log(launch, ros, tmp_path
     (("import", "px4", "flight.ulg", "--profile", "mavros", "--out", "x.csv"),
      "--profile: the px4 importer takes no --profile"),
     (("import", "px4", "nosuch.ulg", "--out", "x.csv"), "nosuch.ulg: no such file (give a PX4 .ulg log)"),
+    (("import", "ardupilot", "nosuch.bin", "--out", "x.csv"), "nosuch.bin: no such file (give an ArduPilot .bin log)"),
 ])
 def test_import_bad_input(tmp_path, args, message):
     result = subprocess.run([str(ROOT / "airdata"), *args], capture_output=True, text=True, timeout=120, cwd=tmp_path)

@@ -34,7 +34,8 @@ COMMANDS: dict[str, tuple[str, str]] = {
     "compare": ("airdata_estimator.cli_compare", "an estimate's wind against a real flight's reference wind "
                                                  "(e.g. ArduPilot's), with plots"),
     "bench": ("cmd_bench", "time and accuracy of every estimator mode (ipopt, fast, rti, ekf) on one flight"),
-    "import": ("cmd_import", "convert another log format (rosbag: ROS 2/ROS 1 bags; px4: ULog; alfa: mavros CSVs) to the "
+    "import": ("cmd_import", "convert another log format (rosbag: ROS 2/ROS 1 bags; px4: ULog; ardupilot: dataflash .bin; "
+                                   "alfa: mavros CSVs) to the "
                                    "canonical flight log"),
     "discrepancy": ("cmd_discrepancy", "where a simulator model and a flight log disagree, the missing effect, "
                                        "and the gap before/after adding it"),

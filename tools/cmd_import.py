@@ -2,7 +2,7 @@
 log format -> the canonical flight log (one importer module per source:
 airdata_estimator/importers/). ``--profile`` is the rosbag importer's (the estimator node's
 topic profile); ``-p`` the rosbag importer's (the node's input parameters, under the node's
-names) and the px4 importer's (air_density, pitot)."""
+names) and the px4 and ardupilot importers' (air_density, pitot)."""
 from __future__ import annotations
 
 import argparse
@@ -25,7 +25,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                              "attitude_type, gnss_velocity_topic, gnss_velocity_frame, vertical_velocity_topic, "
                              "pitot_topic, altitude_topic, altitude_type) or air_density, pitot_type "
                              "(fluid_pressure | vfr_hud), reference_wind_topic; a topic 'none' leaves an optional "
-                             "input out. px4: air_density, pitot (differential_pressure | airspeed). Repeatable")
+                             "input out. px4, ardupilot: air_density, pitot (differential_pressure | airspeed). "
+                             "Repeatable")
 
 
 def _options(args: argparse.Namespace, accepted: tuple[str, ...]) -> dict:

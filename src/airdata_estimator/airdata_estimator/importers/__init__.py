@@ -1,8 +1,8 @@
 """Importers: other log formats -> the canonical flight log (flightlog.py), one module per
 source. Each module has ``DESCRIPTION`` and ``read(path, **options) -> Imported``, with
 ``OPTIONS`` the names of the options it takes (``airdata import``'s ``--profile`` and ``-p``);
-add a source by writing its module and its row in ``IMPORTERS`` (ArduPilot's dataflash
-logs are the natural next one). Every importer builds its grid with resample.py."""
+add a source by writing its module and its row in ``IMPORTERS``. Every importer builds its
+grid with resample.py."""
 from __future__ import annotations
 
 import dataclasses
@@ -11,7 +11,7 @@ import importlib
 import numpy as np
 
 IMPORTERS = {"alfa": "airdata_estimator.importers.alfa", "rosbag": "airdata_estimator.importers.rosbag",
-             "px4": "airdata_estimator.importers.px4"}
+             "px4": "airdata_estimator.importers.px4", "ardupilot": "airdata_estimator.importers.ardupilot"}
 
 
 class ImportError_(ValueError):
@@ -31,3 +31,31 @@ def get_importer(name: str):
         return importlib.import_module(IMPORTERS[name])
     except KeyError:
         raise ImportError_(f"unknown import source '{name}' (known: {', '.join(IMPORTERS)})") from None
+
+
+def air_density(value: str) -> float:
+    """``-p air_density`` (kg/m^3), which turns a differential pressure into the pitot reading."""
+    try:
+        rho = float(value)
+        if rho > 0.0:
+            return rho
+    except ValueError:
+        pass
+    raise ImportError_(f"-p air_density must be a positive number (kg/m^3), not '{value}'")
+
+
+AUTOPILOT_PARAMS = {"air_density": "1.225", "pitot": "differential_pressure"}
+
+
+def autopilot_params(params: dict | None, source: str) -> tuple[dict[str, str], float]:
+    """The ``-p`` of an autopilot log's importer (px4, ardupilot), checked: ``pitot``
+    (differential_pressure: the raw pressure converted with ``air_density``; airspeed: the
+    autopilot's own calibrated airspeed). Returns them with their defaults, and rho."""
+    merged = {**AUTOPILOT_PARAMS, **dict(params or {})}
+    unknown = [k for k in merged if k not in AUTOPILOT_PARAMS]
+    if unknown:
+        raise ImportError_(f"-p {unknown[0]}: not a parameter of the {source} import (known: "
+                           f"{', '.join(AUTOPILOT_PARAMS)})")
+    if merged["pitot"] not in ("differential_pressure", "airspeed"):
+        raise ImportError_(f"-p pitot must be differential_pressure or airspeed, not '{merged['pitot']}'")
+    return merged, air_density(merged["air_density"])

@@ -27,12 +27,11 @@ import pathlib
 import numpy as np
 
 from ..ros_inputs import airspeed_from_differential_pressure
-from . import ImportError_, Imported
+from . import ImportError_, Imported, autopilot_params
 from .resample import assemble, clean
 
 DESCRIPTION = "PX4 ULog (.ulg): sensor_combined, vehicle_attitude, GNSS, differential_pressure, local position, wind"
 OPTIONS = ("params",)
-PARAMS = {"air_density": "1.225", "pitot": "differential_pressure"}
 TOPICS = ("sensor_combined", "vehicle_attitude", "vehicle_gps_position", "sensor_gps", "differential_pressure",
           "airspeed", "vehicle_local_position", "wind", "wind_estimate")
 RELATIVE_TIMESTAMP_INVALID = 2147483647  # SensorCombined.msg
@@ -67,19 +66,7 @@ def _fields(data: dict, topic: str, fields: tuple[str, ...], path) -> np.ndarray
 
 def read(path, params: dict[str, str] | None = None) -> Imported:
     path = pathlib.Path(path)
-    params = {**PARAMS, **{k: v for k, v in (params or {}).items()}}
-    unknown = [k for k in params if k not in PARAMS]
-    if unknown:
-        raise ImportError_(f"-p {unknown[0]}: not a parameter of the px4 import (known: {', '.join(PARAMS)})")
-    if params["pitot"] not in ("differential_pressure", "airspeed"):
-        raise ImportError_(f"-p pitot must be differential_pressure or airspeed, not '{params['pitot']}'")
-    try:
-        rho = float(params["air_density"])
-        if not rho > 0.0:
-            raise ValueError
-    except ValueError:
-        raise ImportError_(f"-p air_density must be a positive number (kg/m^3), not '{params['air_density']}'") \
-            from None
+    params, rho = autopilot_params(params, "px4")
     ulog = _open(path)
     found = {}
 

@@ -23,7 +23,8 @@ def clean(t, values) -> tuple[np.ndarray, np.ndarray]:
     """(t, values) sorted by t (stable), without rows that have a non-finite value or repeat a
     time. ``t`` may be integer nanoseconds (kept exact) or float seconds; values (n, k)."""
     t = np.asarray(t)
-    data = np.asarray(values, dtype=float).reshape(t.size, -1)
+    data = np.asarray(values, dtype=float)
+    data = data.reshape(t.size, -1) if t.size else data.reshape(0, data.shape[1] if data.ndim == 2 else 1)
     order = np.argsort(t, kind="stable")
     t, data = t[order], data[order]
     finite = np.all(np.isfinite(data), axis=1)

@@ -44,7 +44,7 @@ from scipy.spatial.transform import Rotation, Slerp
 
 from ..ros_inputs import (INPUT_KEYS, PROFILES, R_ENU_NED, R_FLU_FRD, airspeed_from_differential_pressure,
                           input_config)
-from . import ImportError_, Imported
+from . import ImportError_, Imported, air_density
 from .resample import RATE, assemble, clean, covered, quaternion_ned_frd
 
 DESCRIPTION = "ROS 2 bag (folder, .mcap or .db3) or ROS 1 .bag: the estimator node's topics (--profile, -p)"
@@ -221,12 +221,7 @@ def read(path, profile: str = "auto", params: dict[str, str] | None = None, prog
         raise ImportError_(f"--profile must be auto or one of {', '.join(PROFILES)}, not '{profile}'")
     if params.get("pitot_type", "fluid_pressure") not in ("fluid_pressure", "vfr_hud"):
         raise ImportError_(f"-p pitot_type must be fluid_pressure or vfr_hud, not '{params['pitot_type']}'")
-    try:
-        if not float(params.get("air_density", "1.225")) > 0.0:
-            raise ValueError
-    except ValueError:
-        raise ImportError_(f"-p air_density must be a positive number (kg/m^3), not '{params['air_density']}'") \
-            from None
+    air_density(params.get("air_density", "1.225"))  # checked before the bag is read
     reader = _open(path)
     try:
         topics = {c.topic: c.msgtype for c in reader.connections}
