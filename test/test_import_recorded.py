@@ -125,6 +125,8 @@ def test_an_autopilot_log_of_a_simulated_flight_is_its_flight_log(tmp_path, sour
     log_file, imported = write(f, tmp_path), tmp_path / "imported.csv"
     r = airdata("import", source, str(log_file), "--out", str(imported))
     assert r.returncode == 0, r.stderr
+    # the log's frames and signs checked against each other: every axis tested and right
+    assert "log check (slope" in r.stdout and "untested" not in r.stdout and "WARNING" not in r.stdout, r.stdout
     a = _columns(imported)
     np.testing.assert_allclose(a["t"], f["t"], atol=1e-9)
     for key in ("fx", "fy", "fz", "p", "q", "r", "vd", "pitot", "h"):

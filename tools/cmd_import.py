@@ -2,7 +2,8 @@
 log format -> the canonical flight log (one importer module per source:
 airdata_estimator/importers/). ``--profile`` is the rosbag importer's (the estimator node's
 topic profile); ``-p`` the rosbag importer's (the node's input parameters, under the node's
-names) and the px4 and ardupilot importers' (air_density, pitot)."""
+names) and the px4 and ardupilot importers' (air_density, pitot). After the import the log's
+frames and signs are checked against each other (``log_check``) and a failure is warned about."""
 from __future__ import annotations
 
 import argparse
@@ -49,8 +50,11 @@ def _options(args: argparse.Namespace, accepted: tuple[str, ...]) -> dict:
 
 
 def main(args: argparse.Namespace) -> int:
+    import numpy as np
+
     from airdata_estimator.flightlog import FlightLogError, write_columns
     from airdata_estimator.importers import get_importer
+    from airdata_estimator.log_check import check_log
 
     importer = get_importer(args.source)
     options = _options(args, getattr(importer, "OPTIONS", ()))
@@ -62,4 +66,11 @@ def main(args: argparse.Namespace) -> int:
     print(f"import {args.source}: {args.path} -> {out}: {rows} rows, columns {' '.join(imported.columns)}")
     for note in imported.notes:
         print(f"  {note}")
+    c = imported.columns
+    check = check_log(c["t"], np.column_stack([c["fx"], c["fy"], c["fz"]]),
+                      np.column_stack([c["roll"], c["pitch"], c["yaw"]]), np.column_stack([c["vn"], c["ve"], c["vd"]]),
+                      c["h"])
+    print(f"  {check.summary()}")
+    for problem in check.problems():
+        print(f"  WARNING: {problem}")
     return 0

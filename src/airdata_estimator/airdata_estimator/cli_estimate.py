@@ -12,7 +12,9 @@ apart) and printed beside the one used: the config's (``Settings.gnss_latencies`
 ``--gnss-latency`` (seconds, ``H,V`` seconds, or ``auto``: the measured ones). A config that
 the log contradicts (more than 0.02 s and 3 standard deviations off, or a vertical velocity
 whose latency is not the horizontal's) is warned about, since a latency 0.1 s off triples
-alpha_aero's error."""
+alpha_aero's error. The log's frames and signs are checked against each other first
+(``log_check``: the GNSS velocity's changes against the IMU and attitude, the altitude's
+against the down velocity); a log that fails is warned about, and estimated anyway."""
 from __future__ import annotations
 
 import argparse
@@ -28,6 +30,7 @@ from .air_data import ALL_COLUMNS, AirDataEstimator
 from .estimators import ESTIMATORS
 from .flightlog import FlightLogError, read_flight_log, read_kinematics
 from .gnss_latency import fit_gnss_latencies
+from .log_check import check_log
 from .settings import load_settings
 
 EXTRA = ("valid", "solver_ok", "iterations", "solve_time_ms")
@@ -53,11 +56,11 @@ def _pair(latencies: tuple[float, float]) -> str:
     return f"{h:.3f} s" if h == v else f"{h:.3f} s horizontal, {v:.3f} s vertical"
 
 
-def gnss_latency_choice(flight, configured: tuple[float, float],
+def gnss_latency_choice(flight, kinematics, configured: tuple[float, float],
                         requested: str | tuple[float, float] | None) -> tuple[tuple[float, float], str]:
     """The (horizontal, vertical) GNSS latency (s) to use, and a line saying what the log's
-    kinematics measured (``gnss_latency.fit_gnss_latencies``)."""
-    fits = fit_gnss_latencies(*read_kinematics(flight))
+    kinematics (``flightlog.read_kinematics``) measured (``gnss_latency.fit_gnss_latencies``)."""
+    fits = fit_gnss_latencies(*kinematics[:4])
     measured = fits.latencies()
     if requested == "auto":
         if measured is None:
@@ -94,7 +97,10 @@ def main(args: argparse.Namespace) -> int:
     out = pathlib.Path(args.out)
     if not out.parent.exists() or out.is_dir():
         raise FlightLogError(f"cannot write {out}: {'it is a directory' if out.is_dir() else 'no such folder'}")
-    latency, latency_line = gnss_latency_choice(args.flight, settings.gnss_latencies, args.gnss_latency)
+    kinematics = read_kinematics(args.flight)
+    for problem in check_log(*kinematics).problems():  # the log's frames and signs (log_check.py)
+        print(f"estimate: WARNING: {problem}")
+    latency, latency_line = gnss_latency_choice(args.flight, kinematics, settings.gnss_latencies, args.gnss_latency)
     print(f"estimate: {latency_line}")
     if latency != settings.gnss_latencies:
         settings = dataclasses.replace(settings, gnss_velocity_latency=latency[0],
