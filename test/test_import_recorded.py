@@ -149,6 +149,12 @@ def test_an_autopilot_log_of_a_simulated_flight_is_its_flight_log(tmp_path, sour
                                                                                      "wind_n_mps")})
     for key in ("airspeed_mps", "alpha_aero_deg", "wind_n_mps", "wind_e_mps"):
         assert errors["imported"][key] == pytest.approx(errors["logged"][key], rel=0.02, abs=1e-3), (key, errors)
+    # the user's next step: our wind beside the autopilot's (here the true steady wind in its place)
+    cmp = tmp_path / "compare.json"
+    c = airdata("compare", str(tmp_path / "imported.est.csv"), "--reference", str(imported), "--json", str(cmp))
+    assert c.returncode == 0, c.stderr
+    diff = json.loads(cmp.read_text())["rms_diff"]
+    assert diff["wind_n_mps"] < 1.0 and diff["wind_e_mps"] < 1.0, diff
 
 
 def test_a_recorded_bag_of_the_simulator_is_its_flight_log(launch, ros, tmp_path):

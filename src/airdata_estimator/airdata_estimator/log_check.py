@@ -12,13 +12,14 @@ near -1 or 0: a quaternion taken in the wrong order, a yaw of another convention
 taken for NED scramble or flip the horizontal axes; a vertical velocity read as up, or an
 altitude read as depth, flips the last two. The slowly varying part of each axis's
 mismatch (accelerometer bias, the AHRS attitude's slow error) is taken out first, as in
-``gnss_latency``. An axis whose predicted changes hardly vary (a straight, level, calm
+``gnss_latency``, and each velocity axis is compared at the shift (``LATENCY_S``) that fits
+it best, so a late GNSS receiver is no error. An axis whose predicted changes hardly vary (a straight, level, calm
 flight's along-track axis, its vertical) holds only the sensors' noise, whose slope means
 nothing; it is reported as untested (``MIN_SPREAD``, ``MAX_STD``), not passed.
 
-Measured (2026-12-22) on 13 simulated flights (paper, sysid, straight; X8, Aerosonde; paper
-and realistic sensors; wind 0-12 m/s) and the real ALFA flight: every tested axis 0.79-1.07,
-no problem reported. With a convention broken on purpose (the down velocity read as up, ENU
+Measured (2026-12-22) on 20 simulated flights (paper, sysid, straight; X8, Aerosonde; paper
+and realistic sensors; wind 0-12 m/s; GNSS latency 0-0.3 s) and the real ALFA flight: every
+tested axis 0.86-1.07, no problem reported. With a convention broken on purpose (the down velocity read as up, ENU
 taken for NED, the specific force in FLU, the yaw negated, the altitude as depth) each is
 reported on every flight with turns; on straight flights in light wind most are not: one
 horizontal axis at most has motion enough to test. Tests: ``test_log_check.py``.
@@ -35,6 +36,11 @@ WINDOW_S = 2.0  # s, the velocities': long against a GNSS latency of 0.1-0.3 s, 
 DETREND_S = 30.0  # s
 # the altitude's (a barometer's or GNSS's metre of noise hides 2-s changes; climbs show over 10 s)
 ALTITUDE_WINDOW_S, ALTITUDE_DETREND_S = 10.0, 120.0
+# s: the GNSS velocity may be this late (or early): each velocity axis takes its best shift in
+# this range, in whole samples. A receiver 0.25 s late took the simulated vertical's slope from
+# 0.9 to 0.43 unshifted; a sign read wrong stays negative and a swap of axes near 0 whatever
+# the shift (half a second cannot put a 60-s circle's north in phase with its east).
+LATENCY_S = (-0.1, 0.5)
 # An axis is tested where both its measured and its predicted changes vary by at least
 # MIN_SPREAD (m/s, or m for the altitude; over 2-s windows, detrended) and the slope is known
 # to MAX_STD. Below that the changes are the sensors' noise: on simulated straight flights with
@@ -73,8 +79,8 @@ class LogCheck:
                 continue
             what = "runs against" if a.slope < -0.5 else "does not follow" if a.slope < SLOPE_OK[0] else "is larger than"
             basis = "the IMU and the attitude predict" if a.name != "altitude" else "the down velocity predicts"
-            out.append(f"the {a.name} {what} what {basis} (slope {a.slope:+.2f}, 1 expected): a frame, sign or "
-                       "unit of the log is wrong")
+            out.append(f"the {a.name} {what} what {basis} (slope {a.slope:+.2f}, 1 expected): check the log's "
+                       "frames, signs and units")
         return out
 
     def summary(self) -> str:
@@ -106,6 +112,13 @@ def _windows(t: np.ndarray, dt: np.ndarray, length: float) -> tuple[np.ndarray, 
     return starts[keep], ends[keep]
 
 
+def _shiftable(t: np.ndarray, s: np.ndarray, e: np.ndarray, m: int, step: float) -> np.ndarray:
+    """The windows (s, e) whose rows m later exist and lie m steps later in time (no gap crossed)."""
+    ok = (s + m >= 0) & (e + m < t.size)
+    si, ei = np.clip(s + m, 0, t.size - 1), np.clip(e + m, 0, t.size - 1)
+    return ok & (np.abs(t[si] - t[s] - m * step) < 0.5 * step) & (np.abs(t[ei] - t[e] - m * step) < 0.5 * step)
+
+
 def check_log(t, f_b, euler, v_ned, h) -> LogCheck:
     """``t`` (N,; s, increasing), ``f_b`` (N, 3; FRD, m/s^2), ``euler`` (N, 3; roll, pitch, yaw,
     rad), ``v_ned`` (N, 3; m/s), ``h`` (N,; m up). Windows are taken by time, not by row, and
@@ -122,8 +135,14 @@ def check_log(t, f_b, euler, v_ned, h) -> LogCheck:
     vd_int = np.concatenate([[0.0], np.cumsum(0.5 * (v_ned[1:, 2] + v_ned[:-1, 2]) * dt)])
     s, e = _windows(t, dt, WINDOW_S)
     n = max(1, int(round(DETREND_S / WINDOW_S)))
-    checks = [AxisCheck(AXES[i], *_slope(v_ned[e, i] - v_ned[s, i], a_int[e, i] - a_int[s, i], n)) if s.size >= 5
-              else untested(AXES[i]) for i in range(3)]
+    step = float(np.median(dt))
+    shifts = range(int(round(LATENCY_S[0] / step)), int(round(LATENCY_S[1] / step)) + 1)
+    checks = []
+    for i in range(3):  # the velocity read up to LATENCY_S later (a late receiver): its best shift
+        fits = [_slope(v_ned[e[ok] + m, i] - v_ned[s[ok] + m, i], a_int[e[ok], i] - a_int[s[ok], i], n)
+                for m in shifts for ok in [_shiftable(t, s, e, m, step)] if ok.sum() >= 5]
+        checks.append(AxisCheck(AXES[i], *max(fits, key=lambda f: f[0] if np.isfinite(f[0]) else -np.inf))
+                      if fits else untested(AXES[i]))
     s, e = _windows(t, dt, ALTITUDE_WINDOW_S)
     n = max(1, int(round(ALTITUDE_DETREND_S / ALTITUDE_WINDOW_S)))
     checks.append(AxisCheck(AXES[3], *_slope(h[e] - h[s], -(vd_int[e] - vd_int[s]), n)) if s.size >= 5

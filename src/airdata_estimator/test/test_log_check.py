@@ -48,7 +48,15 @@ def test_a_wrong_convention_is_named(change, axes):
     problems = check_log(*change(*flight())).problems()
     assert [p.split(" ")[1] + (" velocity" if " velocity " in p.split(" what ")[0] else "") for p in problems] == axes, \
         problems
-    assert all("a frame, sign or unit of the log is wrong" in p for p in problems)
+    assert all("check the log's frames, signs and units" in p for p in problems)
+
+
+def test_a_late_receiver_is_no_error():
+    """The GNSS velocity 0.3 s late (read as of 0.3 s before): each axis takes its best shift."""
+    t, f, e, v, h = flight()
+    late = np.column_stack([np.interp(t - 0.3, t, v[:, i]) for i in range(3)])
+    check = check_log(t, f, e, late, h)
+    assert check.problems() == [] and all(a.tested for a in check.axes), check.summary()
 
 
 def test_a_reversed_axis_says_reversed():
