@@ -20,14 +20,15 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("source", help=f"log format: {', '.join(IMPORTERS)}")
     parser.add_argument("path", help="the log (file or folder, as the format has it)")
     parser.add_argument("--out", required=True, help="canonical flight log to write (CSV)")
-    parser.add_argument("--profile", help="rosbag: the topics' profile, auto (default), uav_sim or mavros")
+    parser.add_argument("--profile", help="rosbag: the topics' profile, auto (default), uav_sim, mavros or px4 "
+                                          "(PX4's uXRCE-DDS /fmu/out/ topics)")
     parser.add_argument("-p", "--param", action="append", default=[], metavar="NAME=VALUE",
                         help="rosbag: an input parameter of estimator_node (imu_topic, attitude_topic, "
                              "attitude_type, gnss_velocity_topic, gnss_velocity_frame, vertical_velocity_topic, "
                              "pitot_topic, altitude_topic, altitude_type) or air_density, pitot_type "
                              "(fluid_pressure | vfr_hud), reference_wind_topic; a topic 'none' leaves an optional "
-                             "input out. px4, ardupilot: air_density, pitot (differential_pressure | airspeed). "
-                             "Repeatable")
+                             "input out. px4, ardupilot and rosbag's px4 profile: air_density, pitot "
+                             "(differential_pressure | airspeed; px4 also airspeed_validated). Repeatable")
 
 
 def _options(args: argparse.Namespace, accepted: tuple[str, ...]) -> dict:

@@ -132,7 +132,7 @@ def test_bad_logs_are_named(tmp_path, change, message):
 
 
 @pytest.mark.parametrize("params, message", [
-    ({"pitot": "vane"}, r"-p pitot must be differential_pressure or airspeed, not 'vane'"),
+    ({"pitot": "vane"}, r"-p pitot must be differential_pressure or airspeed or airspeed_validated, not 'vane'"),
     ({"air_density": "x"}, r"-p air_density must be a positive number"),
     ({"imu_topic": "/imu"}, r"-p imu_topic: not a parameter of the px4 import \(known: air_density, pitot\)"),
 ])

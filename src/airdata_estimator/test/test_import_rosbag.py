@@ -37,9 +37,10 @@ def _build(ts, msgtype: str, values: dict):
             kwargs[name] = _build(ts, spec, given or {})
         elif kind == Nodetype.BASE:
             kwargs[name] = given if given is not None else DEFAULTS.get(spec[0], 0)
-        else:  # a fixed array (covariances) or a sequence
+        else:  # a fixed array (covariances, px4_msgs' vectors) or a sequence, of its element's type
             size = spec[1] if kind == Nodetype.ARRAY else 0
-            kwargs[name] = np.asarray(given, dtype=float) if given is not None else np.zeros(size)
+            dtype = np.dtype(spec[0][1][0]) if spec[0][0] == Nodetype.BASE else float
+            kwargs[name] = np.asarray(given if given is not None else np.zeros(size), dtype=dtype)
     return ts.types[msgtype](**kwargs)
 
 
@@ -226,7 +227,8 @@ def test_vfr_hud_airspeed_from_the_bags_own_definition(tmp_path):
     ({"params": {"altitude_type": "int"}}, r"-p 'altitude_type' must be one of point_stamped, float64, not 'int'"),
     ({"params": {"air_density": "-1"}}, r"-p air_density must be a positive number"),
     ({"params": {"imu_topic": "none"}}, r"-p imu_topic=none: the imu is required"),
-    ({"profile": "px4"}, r"--profile must be auto or one of uav_sim, mavros, not 'px4'"),
+    ({"profile": "ulog"}, r"--profile must be auto, px4 or one of uav_sim, mavros, not 'ulog'"),
+    ({"profile": "px4"}, r"--profile px4: no /fmu/out/sensor_combined in the bag \(PX4's uXRCE-DDS topics"),
     ({"params": {"reference_wind_topic": "/wind"}}, r"no reference_wind topic /wind in the bag"),
 ])
 def test_bad_input_is_named(tmp_path, options, message):
@@ -302,3 +304,66 @@ def test_the_alfa_flight_as_a_bag_imports_as_the_csv_importer_does(tmp_path):
         np.testing.assert_allclose(bag[key], csv_cols[key], atol=1e-9, err_msg=key)
     # the pitot went through 0.5 rho v|v| and back
     np.testing.assert_allclose(bag["pitot"], csv_cols["pitot"], atol=1e-9)
+
+
+# --- PX4's own topics through the uXRCE-DDS bridge (px4_msgs; their definitions in the bag) ---------
+PX4_MSGS = {
+    "px4_msgs/msg/SensorCombined": "uint64 timestamp\nfloat32[3] gyro_rad\nuint32 gyro_integral_dt\n"
+                                   "int32 accelerometer_timestamp_relative\nfloat32[3] accelerometer_m_s2\n",
+    "px4_msgs/msg/VehicleAttitude": "uint64 timestamp\nuint64 timestamp_sample\nfloat32[4] q\n",
+    "px4_msgs/msg/SensorGps": "uint64 timestamp\nfloat32 vel_n_m_s\nfloat32 vel_e_m_s\nfloat32 vel_d_m_s\n"
+                              "bool vel_ned_valid\n",
+    "px4_msgs/msg/VehicleLocalPosition": "uint64 timestamp\nbool z_valid\nfloat32 z\nfloat32 vz\n",
+    "px4_msgs/msg/AirspeedValidated": "uint64 timestamp\nfloat32 indicated_airspeed_m_s\n"
+                                      "float32 true_airspeed_m_s\n",
+    "px4_msgs/msg/Wind": "uint64 timestamp\nfloat32 windspeed_north\nfloat32 windspeed_east\n",
+}
+
+
+def px4_bag_topics(duration=3.0, euler=(0.1, -0.05, 2.0)):
+    """The bridge's topics for a flight of constant values; the bag's receive clock is the wall
+    clock, the messages' ``timestamp`` PX4's microseconds since boot (which the import uses)."""
+    from scipy.spatial.transform import Rotation
+
+    w, x, y, z = np.roll(Rotation.from_euler("ZYX", euler[::-1]).as_quat(), 1)
+    boot_us, msgs = 50_000_000, []
+    for k in range(int(duration * 100) + 1):
+        us = boot_us + k * 10_000
+        wall = T0_NS + us * 1000 + 3_000_000
+        msgs.append(("/fmu/out/sensor_combined", "px4_msgs/msg/SensorCombined", wall, {
+            "timestamp": us, "gyro_rad": [0.01, 0.02, -0.03], "accelerometer_timestamp_relative": 2000,
+            "accelerometer_m_s2": [0.5, -0.2, -9.7]}))
+        if k % 2 == 0:
+            msgs.append(("/fmu/out/vehicle_attitude", "px4_msgs/msg/VehicleAttitude", wall, {
+                "timestamp": us + 300, "timestamp_sample": us, "q": [w, x, y, z]}))
+        if k % 10 == 0:
+            msgs.append(("/fmu/out/vehicle_local_position_v1", "px4_msgs/msg/VehicleLocalPosition", wall, {
+                "timestamp": us, "z_valid": True, "z": -80.0}))
+            msgs.append(("/fmu/out/airspeed_validated", "px4_msgs/msg/AirspeedValidated", wall, {
+                "timestamp": us, "indicated_airspeed_m_s": 16.5, "true_airspeed_m_s": 17.0}))
+            msgs.append(("/fmu/out/wind", "px4_msgs/msg/Wind", wall, {
+                "timestamp": us, "windspeed_north": -2.5, "windspeed_east": 4.0}))
+        if k % 20 == 0:
+            msgs.append(("/fmu/out/vehicle_gps_position", "px4_msgs/msg/SensorGps", wall, {
+                "timestamp": us, "vel_n_m_s": 15.0, "vel_e_m_s": -4.0, "vel_d_m_s": 0.5, "vel_ned_valid": True}))
+    return msgs
+
+
+def test_a_bag_of_px4s_own_topics(tmp_path):
+    """Found by itself (``/fmu/out/sensor_combined``; a topic with a version suffix too), read with
+    the px4 importer's conversions on the same uORB fields, the pitot from airspeed_validated."""
+    types = {}
+    for name, text in PX4_MSGS.items():
+        types.update(get_types_from_msg(text, name))
+    euler = (0.1, -0.05, 2.0)
+    imported = _import(write_bag(tmp_path / "px4", "mcap", px4_bag_topics(euler=euler), extra_types=types))
+    cols = imported.columns
+    assert imported.notes[0].startswith("profile px4: sensor_combined /fmu/out/sensor_combined (301 msgs)")
+    assert cols["t"][0] == pytest.approx(0.1) and cols["t"][-1] == pytest.approx(3.0)  # the accelerometer 2 ms late
+    expected = {"fx": 0.5, "fy": -0.2, "fz": -9.7, "p": 0.01, "q": 0.02, "r": -0.03, "vn": 15.0, "ve": -4.0,
+                "vd": 0.5, "roll": euler[0], "pitch": euler[1], "yaw": euler[2], "pitot": 16.5, "h": 80.0,
+                "ref_wind_n": -2.5, "ref_wind_e": 4.0}
+    for key, value in expected.items():
+        np.testing.assert_allclose(cols[key], value, atol=1e-5, err_msg=key)
+    with pytest.raises(ImportError_, match=r"-p imu_topic: not a parameter of the rosbag import's px4 profile"):
+        _import(tmp_path / "px4", params={"imu_topic": "/x"})

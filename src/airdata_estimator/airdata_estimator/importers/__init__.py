@@ -47,15 +47,17 @@ def air_density(value: str) -> float:
 AUTOPILOT_PARAMS = {"air_density": "1.225", "pitot": "differential_pressure"}
 
 
-def autopilot_params(params: dict | None, source: str) -> tuple[dict[str, str], float]:
-    """The ``-p`` of an autopilot log's importer (px4, ardupilot), checked: ``pitot``
-    (differential_pressure: the raw pressure converted with ``air_density``; airspeed: the
-    autopilot's own calibrated airspeed). Returns them with their defaults, and rho."""
-    merged = {**AUTOPILOT_PARAMS, **dict(params or {})}
-    unknown = [k for k in merged if k not in AUTOPILOT_PARAMS]
+def autopilot_params(params: dict | None, source: str, pitots: tuple[str, ...] = ("differential_pressure", "airspeed"),
+                     defaults: dict[str, str] | None = None) -> tuple[dict[str, str], float]:
+    """The ``-p`` of an autopilot log's importer (px4, ardupilot), checked: ``pitot``, one of
+    ``pitots`` (differential_pressure: the raw pressure converted with ``air_density``; the
+    others: the autopilot's own airspeed). Returns them with their defaults, and rho."""
+    defaults = {**AUTOPILOT_PARAMS, **(defaults or {})}
+    merged = {**defaults, **dict(params or {})}
+    unknown = [k for k in merged if k not in defaults]
     if unknown:
         raise ImportError_(f"-p {unknown[0]}: not a parameter of the {source} import (known: "
-                           f"{', '.join(AUTOPILOT_PARAMS)})")
-    if merged["pitot"] not in ("differential_pressure", "airspeed"):
-        raise ImportError_(f"-p pitot must be differential_pressure or airspeed, not '{merged['pitot']}'")
+                           f"{', '.join(defaults)})")
+    if merged["pitot"] not in pitots:
+        raise ImportError_(f"-p pitot must be {' or '.join(pitots)}, not '{merged['pitot']}'")
     return merged, air_density(merged["air_density"])

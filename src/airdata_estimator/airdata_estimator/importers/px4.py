@@ -7,7 +7,7 @@ estimator does: no frame is converted, only quaternions to Euler angles.
 | IMU | ``sensor_combined`` | ``accelerometer_m_s2[0..2]`` (stamped ``timestamp + accelerometer_timestamp_relative``), ``gyro_rad[0..2]`` (``timestamp``), FRD | fx fy fz, p q r |
 | attitude | ``vehicle_attitude`` | ``q[0..3]`` (w, x, y, z: FRD to NED), at ``timestamp_sample`` where logged; slerp | roll pitch yaw |
 | GNSS velocity | ``vehicle_gps_position``, else ``sensor_gps`` | ``vel_n_m_s vel_e_m_s vel_d_m_s`` where ``vel_ned_valid`` | vn ve vd |
-| pitot | ``differential_pressure`` | ``differential_pressure_pa`` (older logs: ``differential_pressure_filtered_pa``): sqrt(2 dp / rho), signed; ``-p pitot=airspeed``: ``airspeed``'s ``indicated_airspeed_m_s`` (PX4's scale ASPD_SCALE_n applied) | pitot |
+| pitot | ``differential_pressure`` | ``differential_pressure_pa`` (older logs: ``differential_pressure_filtered_pa``): sqrt(2 dp / rho), signed; ``-p pitot=airspeed`` or ``airspeed_validated``: that topic's ``indicated_airspeed_m_s`` (PX4's scale ASPD_SCALE_n applied) | pitot |
 | altitude | ``vehicle_local_position`` | ``-z`` where ``z_valid`` (above the EKF's origin) | h |
 | reference wind | ``wind``, else ``wind_estimate`` | ``windspeed_north windspeed_east`` (EKF2's wind, the air's velocity) | ref_wind_n ref_wind_e |
 
@@ -33,7 +33,7 @@ from .resample import assemble, clean
 DESCRIPTION = "PX4 ULog (.ulg): sensor_combined, vehicle_attitude, GNSS, differential_pressure, local position, wind"
 OPTIONS = ("params",)
 TOPICS = ("sensor_combined", "vehicle_attitude", "vehicle_gps_position", "sensor_gps", "differential_pressure",
-          "airspeed", "vehicle_local_position", "wind", "wind_estimate")
+          "airspeed", "airspeed_validated", "vehicle_local_position", "wind", "wind_estimate")
 RELATIVE_TIMESTAMP_INVALID = 2147483647  # SensorCombined.msg
 
 
@@ -48,15 +48,6 @@ def _open(path: pathlib.Path):
         raise ImportError_(f"{path}: not a readable ULog file ({exc or type(exc).__name__})") from None
 
 
-def _topic(ulog, names: tuple[str, ...]):
-    """The first of ``names`` the log has (instance 0), and its name; (None, None) if none."""
-    for name in names:
-        for d in ulog.data_list:
-            if d.name == name and d.multi_id == 0 and len(d.data.get("timestamp", ())) > 0:
-                return d.data, name
-    return None, None
-
-
 def _fields(data: dict, topic: str, fields: tuple[str, ...], path) -> np.ndarray:
     missing = [f for f in fields if f not in data]
     if missing:
@@ -64,27 +55,49 @@ def _fields(data: dict, topic: str, fields: tuple[str, ...], path) -> np.ndarray
     return np.column_stack([np.asarray(data[f], dtype=float) for f in fields])
 
 
+PITOTS = ("differential_pressure", "airspeed", "airspeed_validated")
+
+
 def read(path, params: dict[str, str] | None = None) -> Imported:
     path = pathlib.Path(path)
-    params, rho = autopilot_params(params, "px4")
+    params, rho = autopilot_params(params, "px4", PITOTS)
     ulog = _open(path)
+    topics = {}
+    for d in ulog.data_list:  # instance 0 of each
+        if d.multi_id == 0 and len(d.data.get("timestamp", ())) > 0:
+            topics.setdefault(d.name, d.data)
+    imported = from_topics(topics, params["pitot"], rho, f"{path}: ", "the log")
+    delay = ulog.initial_parameters.get("EKF2_GPS_DELAY")
+    if delay is not None:
+        imported.notes.append(f"the log's EKF2_GPS_DELAY: {float(delay):g} ms (the GNSS latency PX4 was told; "
+                              "`estimate` measures it, --gnss-latency auto uses the measurement)")
+    return imported
+
+
+def from_topics(topics: dict[str, dict], pitot: str, rho: float, where: str = "", source: str = "the log") -> Imported:
+    """The canonical columns from PX4's topics by their uORB names (each a dict of field ->
+    array, array fields flattened as ``q[0]``...): what a ULog holds, and what a ROS 2 bag of the
+    uXRCE-DDS bridge's ``/fmu/out/`` topics holds (``rosbag``'s px4 profile). ``pitot``: which
+    topic gives the pitot (``PITOTS``); ``where`` prefixes the errors, ``source`` names the
+    container in them."""
     found = {}
 
     def need(role: str, names: tuple[str, ...], optional: bool = False):
-        data, name = _topic(ulog, names)
-        if data is None and not optional:
-            raise ImportError_(f"{path}: no {' or '.join(names)} in the log (the {role}); its topics: "
-                               + ", ".join(sorted({d.name for d in ulog.data_list})))
-        if data is not None:
-            found[role] = (name, len(data["timestamp"]))
-        return data, name
+        for name in names:
+            if name in topics:
+                found[role] = (name, len(topics[name]["timestamp"]))
+                return topics[name], name
+        if not optional:
+            raise ImportError_(f"{where}no {' or '.join(names)} in {source} (the {role}); its topics: "
+                               + ", ".join(sorted(topics)))
+        return None, None
 
+    path = where.rstrip(": ") or source
     imu, _ = need("IMU", ("sensor_combined",))
     att, _ = need("attitude", ("vehicle_attitude",))
     gps, gps_name = need("GNSS velocity", ("vehicle_gps_position", "sensor_gps"))
     pos, _ = need("altitude", ("vehicle_local_position",))
-    pitot_names = ("differential_pressure",) if params["pitot"] == "differential_pressure" else ("airspeed",)
-    dp, dp_name = need("pitot", pitot_names, optional=True)
+    dp, dp_name = need("pitot", (pitot,), optional=True)
     wind, wind_name = need("reference wind", ("wind", "wind_estimate"), optional=True)
 
     t_us = np.asarray(imu["timestamp"], dtype=np.int64)
@@ -129,9 +142,9 @@ def read(path, params: dict[str, str] | None = None) -> Imported:
 
     notes = ["topics: " + ", ".join(f"{role} {name} ({n} samples)" for role, (name, n) in found.items())]
     pitot_series = None
-    if dp is not None and params["pitot"] == "airspeed":
+    if dp is not None and pitot != "differential_pressure":
         pitot_series = series(dp.get("timestamp_sample", dp["timestamp"]),
-                              _fields(dp, "airspeed", ("indicated_airspeed_m_s",), path))
+                              _fields(dp, dp_name, ("indicated_airspeed_m_s",), path))
     elif dp is not None:
         field = "differential_pressure_pa" if "differential_pressure_pa" in dp else "differential_pressure_filtered_pa"
         pa = _fields(dp, "differential_pressure", (field,), path)[:, 0]
@@ -150,8 +163,4 @@ def read(path, params: dict[str, str] | None = None) -> Imported:
     if wind_series is not None:
         notes.append(f"PX4's wind estimate ({wind_name}) in ref_wind_n ref_wind_e (NED, the air's velocity; no "
                      "estimator reads them)")
-    delay = ulog.initial_parameters.get("EKF2_GPS_DELAY")
-    if delay is not None:
-        notes.append(f"the log's EKF2_GPS_DELAY: {float(delay):g} ms (the GNSS latency PX4 was told; "
-                     "`estimate` measures it, --gnss-latency auto uses the measurement)")
     return Imported(cols, notes)

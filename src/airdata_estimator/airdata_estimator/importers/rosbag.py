@@ -27,6 +27,16 @@ parameter of the node overrides it under the same name (``imu_topic``, ``attitud
 
 An orientation whose norm is not within 0.1 of 1 is left out, as the node rejects it.
 
+**PX4's own topics** (``--profile px4``, or ``auto`` where the bag has
+``/fmu/out/sensor_combined`` and no profile's IMU topic): a bag recorded from PX4's uXRCE-DDS
+bridge holds px4_msgs, whose definitions MCAP keeps, so no px4_msgs install is needed. Their
+fields are uORB's, so the px4 importer's conversions (``px4.from_topics``) read them:
+``/fmu/out/sensor_combined``, ``vehicle_attitude``, ``vehicle_gps_position``,
+``vehicle_local_position``, ``wind`` and, for the pitot, ``airspeed_validated`` (the bridge's
+default export; ``-p pitot=differential_pressure`` where it exports that), under any
+namespace and with or without a version suffix (``_v1``). Time is their ``timestamp`` (us
+since PX4's boot), not the bag's clock. ``-p`` takes ``air_density`` and ``pitot`` there.
+
 **Time.** Header stamps, as the node; t = 0 at the first IMU stamp. A Float64 has no header:
 the node stamps it on arrival, here it takes the bag's receive time less the median of
 (receive time - header stamp) of the IMU messages, so a bag recorded on another clock than
@@ -37,17 +47,19 @@ the pitot where it has no message (a dropout, or a gap of more than ``MAX_GAP`` 
 from __future__ import annotations
 
 import collections
+import dataclasses
 import pathlib
+import re
 
 import numpy as np
 from scipy.spatial.transform import Rotation, Slerp
 
 from ..ros_inputs import (INPUT_KEYS, PROFILES, R_ENU_NED, R_FLU_FRD, airspeed_from_differential_pressure,
                           input_config)
-from . import ImportError_, Imported, air_density
+from . import ImportError_, Imported, air_density, autopilot_params, px4
 from .resample import RATE, assemble, clean, covered, quaternion_ned_frd
 
-DESCRIPTION = "ROS 2 bag (folder, .mcap or .db3) or ROS 1 .bag: the estimator node's topics (--profile, -p)"
+DESCRIPTION = "ROS 2 bag (folder, .mcap or .db3) or ROS 1 .bag: the estimator node's topics or PX4's (--profile, -p)"
 OPTIONS = ("profile", "params")
 
 EXTRA_KEYS = {"air_density": "1.225", "pitot_type": "fluid_pressure", "reference_wind_topic": ""}
@@ -206,25 +218,89 @@ def _series(rows: list, t0_ns: int) -> tuple[np.ndarray, np.ndarray]:
     return (t - t0_ns) * 1e-9, values
 
 
-def read(path, profile: str = "auto", params: dict[str, str] | None = None, progress: bool = True) -> Imported:
-    path = pathlib.Path(path)
-    params = dict(params or {})
+def _check_node_params(params: dict[str, str]) -> None:
+    """The ``-p`` of the node's profiles (uav_sim, mavros), before the messages are read."""
     unknown = [k for k in params if k not in INPUT_KEYS and k not in EXTRA_KEYS]
     if unknown:
         raise ImportError_(f"-p {unknown[0]}: not a parameter of the rosbag import (known: "
-                           f"{', '.join(INPUT_KEYS + tuple(EXTRA_KEYS))})")
+                           f"{', '.join(INPUT_KEYS + tuple(EXTRA_KEYS))}; with --profile px4: air_density, pitot)")
     required = [k for k, v in params.items() if v == "none" and k.endswith("_topic")
                 and k.removesuffix("_topic") not in OPTIONAL_ROLES]
     if required:
         raise ImportError_(f"-p {required[0]}=none: the {required[0].removesuffix('_topic')} is required")
-    if profile not in ("auto",) + tuple(PROFILES):
-        raise ImportError_(f"--profile must be auto or one of {', '.join(PROFILES)}, not '{profile}'")
     if params.get("pitot_type", "fluid_pressure") not in ("fluid_pressure", "vfr_hud"):
         raise ImportError_(f"-p pitot_type must be fluid_pressure or vfr_hud, not '{params['pitot_type']}'")
-    air_density(params.get("air_density", "1.225"))  # checked before the bag is read
+    air_density(params.get("air_density", "1.225"))
+
+
+def _px4_topics(topics: dict[str, str]) -> dict[str, str]:
+    """uORB name -> the bag's topic, for the uXRCE-DDS bridge's ``/fmu/out/<name>`` topics (under any
+    namespace, with or without a message version suffix ``_v<N>``) that the px4 importer reads."""
+    out: dict[str, str] = {}
+    for topic in sorted(topics):
+        m = re.fullmatch(r"(?:/[^/]+)*/fmu/out/([a-z0-9_]+?)(?:_v\d+)?", topic)
+        if m and m.group(1) in px4.TOPICS:
+            if m.group(1) in out:
+                raise ImportError_(f"the bag has {out[m.group(1)]} and {topic}: one vehicle per import")
+            out[m.group(1)] = topic
+    return {name: out[name] for name in px4.TOPICS if name in out}
+
+
+def _flatten(msg) -> dict[str, float]:
+    """A px4_msgs message's numeric fields as ULog names them (arrays as ``q[0]`` ...)."""
+    out = {}
+    for f in dataclasses.fields(msg):
+        v = getattr(msg, f.name)
+        if isinstance(v, np.ndarray):
+            out.update({f"{f.name}[{i}]": float(x) for i, x in enumerate(v.ravel())})
+        elif isinstance(v, (bool, int, float, np.number)):
+            out[f.name] = float(v)
+    return out
+
+
+def _read_px4(reader, topics: dict[str, str], params: dict[str, str], progress: bool, path) -> Imported:
+    """A bag of PX4's own topics (px4_msgs, through the uXRCE-DDS bridge): the px4 importer's
+    conversions on the same uORB fields, their ``timestamp`` (us since PX4's boot) as the time."""
+    params, rho = autopilot_params(params, "rosbag import's px4 profile", px4.PITOTS,
+                                   defaults={"pitot": "airspeed_validated"})  # what the bridge exports by default
+    names = _px4_topics(topics)
+    missing = [n for n in ("sensor_combined", "vehicle_attitude", "vehicle_local_position") if n not in names]
+    if missing or not {"vehicle_gps_position", "sensor_gps"} & set(names):
+        raise ImportError_(f"--profile px4: no /fmu/out/{(missing or ['vehicle_gps_position'])[0]} in the bag (PX4's "
+                           "uXRCE-DDS topics: sensor_combined, vehicle_attitude, vehicle_gps_position, "
+                           f"vehicle_local_position); its topics: {', '.join(sorted(topics)) or 'none'}")
+    by_topic = {topic: name for name, topic in names.items()}
+    rows: dict[str, list] = collections.defaultdict(list)
+    connections = [c for c in reader.connections if c.topic in by_topic]
+    from tqdm import tqdm
+
+    for conn, _, raw in tqdm(reader.messages(connections=connections), total=sum(c.msgcount for c in connections),
+                             unit=" msg", desc="import rosbag", disable=not progress, mininterval=1.0, leave=False):
+        try:
+            rows[by_topic[conn.topic]].append(_flatten(reader.deserialize(raw, conn.msgtype)))
+        except Exception as exc:  # rosbags' AnyReaderError: no definition of a px4_msgs type in the bag
+            raise ImportError_(f"{conn.topic}: a {conn.msgtype} message cannot be read: {exc}") from None
+    data = {name: {k: np.array([r.get(k, np.nan) for r in msgs]) for k in msgs[0]} for name, msgs in rows.items()}
+    imported = px4.from_topics(data, params["pitot"], rho, f"{path}: ", "the bag")
+    imported.notes.insert(0, "profile px4: " + ", ".join(f"{name} {topic} ({len(rows[name])} msgs)"
+                                                           for name, topic in names.items() if name in rows))
+    return imported
+
+
+def read(path, profile: str = "auto", params: dict[str, str] | None = None, progress: bool = True) -> Imported:
+    path = pathlib.Path(path)
+    params = dict(params or {})
+    if profile not in ("auto", "px4") + tuple(PROFILES):
+        raise ImportError_(f"--profile must be auto, px4 or one of {', '.join(PROFILES)}, not '{profile}'")
+    if profile != "px4" and any(v == "none" for k, v in params.items() if k.endswith("_topic")):
+        _check_node_params(params)  # a required role left out: said before the bag is opened
     reader = _open(path)
     try:
         topics = {c.topic: c.msgtype for c in reader.connections}
+        if profile == "px4" or (profile == "auto" and "sensor_combined" in _px4_topics(topics)
+                                and not any(_topic(p["imu_topic"]) in topics for p in PROFILES.values())):
+            return _read_px4(reader, topics, params, progress, path)
+        _check_node_params(params)
         name, cfg = _choose_profile(profile, params, topics)
         wanted = _check_topics(cfg, topics, {k for k, v in params.items() if v})
         rows = _collect(reader, wanted, cfg, progress)
