@@ -193,3 +193,22 @@ def test_a_recorded_bag_of_the_simulator_is_its_flight_log(launch, ros, tmp_path
 def test_import_bad_input(tmp_path, args, message):
     result = subprocess.run([str(ROOT / "airdata"), *args], capture_output=True, text=True, timeout=120, cwd=tmp_path)
     assert result.returncode == 2 and message in result.stderr and "Traceback" not in result.stderr, result.stderr
+
+
+@pytest.mark.parametrize("command", [("estimate", "{log}", "--out", "e.csv"), ("evaluate", "e.csv", "--truth", "{log}"),
+                                     ("compare", "e.csv", "--reference", "{log}"), ("discrepancy", "{log}", "--out", "r")])
+@pytest.mark.parametrize("name, source", [("flight.ulg", "px4"), ("flight.bin", "ardupilot"), ("flight.mcap", "rosbag")])
+def test_a_native_log_given_where_a_flight_log_belongs_says_how_to_convert_it(tmp_path, command, name, source):
+    """The commands that read flight logs (CSV) refuse an autopilot's binary log by name, with the
+    import to run, instead of a traceback."""
+    (tmp_path / name).write_bytes(b"\xa3\x95\x80\x00binary log" * 20)
+    from airdata_estimator.cli_estimate import EXTRA
+    from airdata_estimator.air_data import ALL_COLUMNS
+
+    header = tuple(ALL_COLUMNS) + EXTRA  # the columns estimate writes, one row
+    (tmp_path / "e.csv").write_text(",".join(header) + "\n" + ",".join("0" for _ in header) + "\n")
+    args = [a.format(log=name) for a in command]
+    result = subprocess.run([str(ROOT / "airdata"), *args], capture_output=True, text=True, timeout=120, cwd=tmp_path)
+    assert result.returncode == 2 and "Traceback" not in result.stderr, result.stderr
+    assert f"{name}: not a CSV flight log (binary data). Convert it first: ./airdata import {source} {name} " \
+           "--out flight.csv" in result.stderr, result.stderr

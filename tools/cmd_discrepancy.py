@@ -70,11 +70,15 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def _log_columns(path: pathlib.Path) -> list[str]:
+    from airdata_estimator.flightlog import import_hint
+
     try:
         with open(path, newline="") as fh:
             return [h.strip() for h in next(csv.reader(fh), [])]
+    except UnicodeDecodeError:
+        raise DiscrepancyError(f"{path}: not a CSV flight log (binary data).{import_hint(path)}") from None
     except OSError as exc:
-        raise DiscrepancyError(f"cannot read {path}: {exc.strerror}") from None
+        raise DiscrepancyError(f"cannot read {path}: {exc.strerror}.{import_hint(path)}") from None
 
 
 @dataclasses.dataclass

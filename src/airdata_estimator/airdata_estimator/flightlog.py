@@ -59,14 +59,31 @@ class LogReport:
         return ", ".join(parts)
 
 
+def import_hint(path: pathlib.Path) -> str:
+    """For a log in another format (an autopilot's or a bag), the ``airdata import`` that turns it
+    into a flight log (CSV), as a sentence; "" where the path looks like none of them."""
+    if path.is_dir():
+        source = ("rosbag" if (path / "metadata.yaml").exists() or any(path.glob("*.bag")) else
+                  "alfa" if any(path.glob("*mavros-imu-data_raw.csv")) else "")
+    else:
+        source = {".ulg": "px4", ".bin": "ardupilot", ".bag": "rosbag", ".mcap": "rosbag", ".db3": "rosbag"}.get(
+            path.suffix.lower(), "")
+    return f" Convert it first: ./airdata import {source} {path} --out flight.csv" if source else ""
+
+
 def read_columns(path: pathlib.Path | str, required=REQUIRED) -> tuple[dict[str, np.ndarray], int]:
     """The ``required`` columns of a CSV as float arrays (unparseable -> NaN), and the row count."""
     path = pathlib.Path(path)
     try:
-        fh = open(path, newline="")
+        return _read_columns(path, required)
+    except UnicodeDecodeError:
+        raise FlightLogError(f"{path}: not a CSV flight log (binary data).{import_hint(path)}") from None
     except OSError as exc:
-        raise FlightLogError(f"cannot read {path}: {exc.strerror}") from None
-    with fh:
+        raise FlightLogError(f"cannot read {path}: {exc.strerror}.{import_hint(path)}") from None
+
+
+def _read_columns(path: pathlib.Path, required) -> tuple[dict[str, np.ndarray], int]:
+    with open(path, newline="") as fh:
         reader = csv.reader(fh)
         try:
             header = [h.strip() for h in next(reader)]
