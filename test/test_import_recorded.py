@@ -127,6 +127,8 @@ def test_an_autopilot_log_of_a_simulated_flight_is_its_flight_log(tmp_path, sour
     assert r.returncode == 0, r.stderr
     # the log's frames and signs checked against each other: every axis tested and right
     assert "log check (slope" in r.stdout and "untested" not in r.stdout and "WARNING" not in r.stdout, r.stdout
+    assert f"next: ./airdata estimate {imported} --config real --gnss-latency auto" in r.stdout, r.stdout
+    assert f"then: ./airdata compare {tmp_path / 'imported.est.csv'} --reference {imported}" in r.stdout, r.stdout
     a = _columns(imported)
     np.testing.assert_allclose(a["t"], f["t"], atol=1e-9)
     for key in ("fx", "fy", "fz", "p", "q", "r", "vd", "pitot", "h"):

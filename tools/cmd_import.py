@@ -74,4 +74,9 @@ def main(args: argparse.Namespace) -> int:
     print(f"  {check.summary()}")
     for problem in check.problems():
         print(f"  WARNING: {problem}")
+    # the next steps for a real flight: the real-sensor preset, the latency the log's own kinematics say
+    est = out.with_name(out.stem + ".est.csv")
+    print(f"next: ./airdata estimate {out} --config real --gnss-latency auto --out {est}")
+    if "ref_wind_n" in c:
+        print(f"then: ./airdata compare {est} --reference {out} --plots {out.with_name(out.stem + '_plots')}")
     return 0
