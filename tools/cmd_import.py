@@ -10,10 +10,6 @@ import argparse
 import pathlib
 
 
-class ImportArgumentError(ValueError):
-    user_error = True
-
-
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     from airdata_estimator.importers import IMPORTERS
 
@@ -32,6 +28,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def _options(args: argparse.Namespace, accepted: tuple[str, ...]) -> dict:
+    from airdata_estimator.importers import ImportError_
+
     options = {}
     if args.profile is not None:
         options["profile"] = args.profile
@@ -40,20 +38,18 @@ def _options(args: argparse.Namespace, accepted: tuple[str, ...]) -> dict:
         for item in args.param:
             name, sep, value = item.partition("=")
             if not sep or not name.strip():
-                raise ImportArgumentError(f"-p {item}: not NAME=VALUE")
+                raise ImportError_(f"-p {item}: not NAME=VALUE")
             params[name.strip()] = value.strip()
         options["params"] = params
     given = [k for k in options if k not in accepted]
     if given:
         flag = {"profile": "--profile", "params": "-p"}[given[0]]
-        raise ImportArgumentError(f"{flag}: the {args.source} importer takes no {flag}")
+        raise ImportError_(f"{flag}: the {args.source} importer takes no {flag}")
     return options
 
 
 def main(args: argparse.Namespace) -> int:
-    import numpy as np
-
-    from airdata_estimator.flightlog import FlightLogError, write_columns
+    from airdata_estimator.flightlog import FlightLogError, kinematics_of, write_columns
     from airdata_estimator.importers import get_importer
     from airdata_estimator.log_check import check_log
 
@@ -67,16 +63,13 @@ def main(args: argparse.Namespace) -> int:
     print(f"import {args.source}: {args.path} -> {out}: {rows} rows, columns {' '.join(imported.columns)}")
     for note in imported.notes:
         print(f"  {note}")
-    c = imported.columns
-    check = check_log(c["t"], np.column_stack([c["fx"], c["fy"], c["fz"]]),
-                      np.column_stack([c["roll"], c["pitch"], c["yaw"]]), np.column_stack([c["vn"], c["ve"], c["vd"]]),
-                      c["h"])
+    check = check_log(*kinematics_of(imported.columns))
     print(f"  {check.summary()}")
     for problem in check.problems():
         print(f"  WARNING: {problem}")
     # the next steps for a real flight: the real-sensor preset, the latency the log's own kinematics say
     est = out.with_name(out.stem + ".est.csv")
     print(f"next: ./airdata estimate {out} --config real --gnss-latency auto --out {est}")
-    if "ref_wind_n" in c:
+    if "ref_wind_n" in imported.columns:
         print(f"then: ./airdata compare {est} --reference {out} --plots {out.with_name(out.stem + '_plots')}")
     return 0

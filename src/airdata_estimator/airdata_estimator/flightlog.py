@@ -127,14 +127,19 @@ def _usable_rows(cols: dict[str, np.ndarray], n_rows: int) -> tuple[dict[str, np
     return {k: v[keep] for k, v in cols.items()}, skipped_bad, skipped_time
 
 
-def read_kinematics(path: pathlib.Path | str) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-    """The log's usable rows as t (N,; s), specific force (N, 3; FRD, m/s^2), attitude
-    (N, 3; roll, pitch, yaw, rad), GNSS velocity (N, 3; NED, m/s) and altitude (N,; m), as
-    logged (no latency shift, no resampling): what ``gnss_latency.fit_gnss_latency`` (the
-    first four) and ``log_check.check_log`` take."""
-    cols, _, _ = _usable_rows(*read_columns(path))
+def kinematics_of(cols: dict[str, np.ndarray]) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """A flight log's columns as t (N,; s), specific force (N, 3; FRD, m/s^2), attitude (N, 3;
+    roll, pitch, yaw, rad), GNSS velocity (N, 3; NED, m/s) and altitude (N,; m): what
+    ``gnss_latency.fit_gnss_latency`` (the first four) and ``log_check.check_log`` take."""
     return (cols["t"], *(np.column_stack([cols[c] for c in names])
                          for names in (("fx", "fy", "fz"), ("roll", "pitch", "yaw"), ("vn", "ve", "vd"))), cols["h"])
+
+
+def read_kinematics(path: pathlib.Path | str) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """The log's usable rows as :func:`kinematics_of` gives them, as logged (no latency shift, no
+    resampling)."""
+    cols, _, _ = _usable_rows(*read_columns(path))
+    return kinematics_of(cols)
 
 
 def read_flight_log(path: pathlib.Path | str, rate: float = 10.0, max_gap: float = 0.5,

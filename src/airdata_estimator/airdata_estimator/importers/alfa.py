@@ -34,7 +34,7 @@ import numpy as np
 
 from ..ros_inputs import R_FLU_FRD
 from . import ImportError_, Imported
-from .resample import MAX_GAP, RATE, clean, covered, euler_at, grid_until, interp
+from .resample import MAX_GAP, RATE, clean, covered, euler_at, grid_until, interp, quaternion_ned_frd
 
 DESCRIPTION = "ALFA dataset folder of mavros CSVs (rostopic echo -p)"
 
@@ -126,7 +126,7 @@ def read(folder) -> Imported:
 
     rates = interp(t_raw, raw[:, 0:3], grid) @ R_FLU_FRD  # R_FLU_FRD is symmetric: rows @ R = (R @ v)^T
     force = interp(t_raw, raw[:, 3:6], grid) @ R_FLU_FRD
-    euler = euler_at(t_att, quat, grid)
+    euler = euler_at(t_att, quaternion_ned_frd(quat), grid)
     gps_g = interp(t_gps, gps, grid)
     vd = -interp(t_vel, vel, grid)[:, 0]
     cols = {

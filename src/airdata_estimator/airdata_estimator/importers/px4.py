@@ -28,7 +28,7 @@ import numpy as np
 
 from ..ros_inputs import airspeed_from_differential_pressure
 from . import ImportError_, Imported, autopilot_params
-from .resample import assemble, clean
+from .resample import assemble, clean, unit_quaternions
 
 DESCRIPTION = "PX4 ULog (.ulg): sensor_combined, vehicle_attitude, GNSS, differential_pressure, local position, wind"
 OPTIONS = ("params",)
@@ -124,10 +124,8 @@ def from_topics(topics: dict[str, dict], pitot: str, rho: float, where: str = ""
     imu_series = (t_g[inside], np.hstack([accel_at_gyro, gyro])[inside])
 
     q = _fields(att, "vehicle_attitude", tuple(f"q[{i}]" for i in range(4)), path)  # w, x, y, z
-    norms = np.linalg.norm(q, axis=1)
-    good = np.abs(norms - 1.0) < 0.1
-    t_att, q_xyzw = series(att.get("timestamp_sample", att["timestamp"]),
-                           (q[:, [1, 2, 3, 0]] / np.where(good, norms, 1.0)[:, None]), good)
+    good, q_xyzw = unit_quaternions(q[:, [1, 2, 3, 0]])
+    t_att, q_xyzw = series(np.asarray(att.get("timestamp_sample", att["timestamp"]))[good], q_xyzw)
 
     vel = _fields(gps, gps_name, ("vel_n_m_s", "vel_e_m_s", "vel_d_m_s"), path)
     valid = np.asarray(gps["vel_ned_valid"], bool) if "vel_ned_valid" in gps else \

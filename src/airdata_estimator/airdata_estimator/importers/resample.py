@@ -5,8 +5,9 @@ and drops rows with a non-finite value or a repeated time. The grid is ``RATE`` 
 estimator's rate); an instant is kept only inside every required series' span and not
 inside a gap of more than ``MAX_GAP`` s of any of them (``covered``): nothing is
 extrapolated and no gap is bridged. Values are linear interpolations (``interp``); the
-attitude is interpolated on the rotation group (``euler_at``: slerp of the quaternions,
-then the frames of ros_inputs.py, the one place where they are converted).
+attitude is interpolated on the rotation group (``euler_at``: slerp of the quaternions of
+FRD relative to NED; ROS's ENU/FLU ones are turned into those by ``quaternion_ned_frd``, with
+ros_inputs.py's frame matrices).
 """
 from __future__ import annotations
 
@@ -52,17 +53,19 @@ def interp(t_src: np.ndarray, values: np.ndarray, grid: np.ndarray) -> np.ndarra
     return np.column_stack([np.interp(grid, t_src, values[:, i]) for i in range(values.shape[1])])
 
 
-def euler_ned_frd(quat_enu_flu: np.ndarray) -> np.ndarray:
-    """(n, 4) quaternions (x, y, z, w) of FLU relative to ENU -> (n, 3) roll, pitch, yaw of FRD
-    relative to NED (ZYX Euler angles, rad): ros_inputs.quaternion_enu_flu_to_euler_ned_frd on arrays."""
-    R = R_ENU_NED @ Rotation.from_quat(quat_enu_flu).as_matrix() @ R_FLU_FRD
-    return Rotation.from_matrix(R).as_euler("ZYX")[:, ::-1]
+def euler_at(t_att: np.ndarray, quat_ned_frd: np.ndarray, grid: np.ndarray) -> np.ndarray:
+    """The attitude at ``grid`` (inside [t_att[0], t_att[-1]]): (n, 3) roll, pitch, yaw (ZYX, FRD
+    relative to NED, rad) by slerp of the (m, 4) quaternions (x, y, z, w) of FRD relative to NED
+    stamped ``t_att`` (ROS's ENU/FLU ones through :func:`quaternion_ned_frd` first)."""
+    return Slerp(t_att, Rotation.from_quat(quat_ned_frd))(grid).as_euler("ZYX")[:, ::-1]
 
 
-def euler_at(t_att: np.ndarray, quat_enu_flu: np.ndarray, grid: np.ndarray) -> np.ndarray:
-    """The attitude at ``grid`` (inside [t_att[0], t_att[-1]]): (n, 3) roll, pitch, yaw (NED/FRD,
-    rad) by slerp of the (m, 4) quaternions (x, y, z, w, FLU relative to ENU) stamped ``t_att``."""
-    return euler_ned_frd(Slerp(t_att, Rotation.from_quat(quat_enu_flu))(grid).as_quat())
+def unit_quaternions(quat: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Which of the (n, 4) quaternions are orientations (norm within 0.1 of 1, as the node
+    accepts them; a message without one carries zeros), and those normalised: (mask (n,), (m, 4))."""
+    norms = np.linalg.norm(quat, axis=1)
+    good = np.abs(norms - 1.0) < 0.1
+    return good, quat[good] / norms[good, None]
 
 
 _ENU_NED, _FLU_FRD = Rotation.from_matrix(R_ENU_NED), Rotation.from_matrix(R_FLU_FRD)
@@ -96,7 +99,7 @@ def assemble(imu: Series, attitude: Series, velocity: Series, altitude: Series, 
     if grid.size < 2:
         raise ValueError("the required inputs do not overlap in time")
     f = interp(imu[0], imu[1], grid)
-    euler = Slerp(attitude[0], Rotation.from_quat(attitude[1]))(grid).as_euler("ZYX")[:, ::-1]
+    euler = euler_at(attitude[0], attitude[1], grid)
     v = interp(velocity[0], velocity[1], grid)
     if vertical is not None:
         v[:, 2] = interp(vertical[0], vertical[1], grid)[:, 0]

@@ -57,7 +57,7 @@ from scipy.spatial.transform import Rotation, Slerp
 from ..ros_inputs import (INPUT_KEYS, PROFILES, R_ENU_NED, R_FLU_FRD, airspeed_from_differential_pressure,
                           input_config)
 from . import ImportError_, Imported, air_density, autopilot_params, px4
-from .resample import RATE, assemble, clean, covered, quaternion_ned_frd
+from .resample import RATE, assemble, clean, covered, quaternion_ned_frd, unit_quaternions
 
 DESCRIPTION = "ROS 2 bag (folder, .mcap or .db3) or ROS 1 .bag: the estimator node's topics or PX4's (--profile, -p)"
 OPTIONS = ("profile", "params")
@@ -162,6 +162,25 @@ def _stamp_ns(msg) -> int:
     return int(msg.header.stamp.sec) * 1_000_000_000 + int(msg.header.stamp.nanosec)
 
 
+def _messages(reader, topics, progress: bool):
+    """(connection, receive time ns, message) of every message on ``topics``, in the bag's order,
+    with a progress bar; a message that cannot be read is an ImportError_ naming its topic."""
+    from tqdm import tqdm
+
+    connections = [c for c in reader.connections if c.topic in topics]
+    if not connections:  # (rosbags reads every topic when given none)
+        return
+    for conn, received, raw in tqdm(reader.messages(connections=connections), total=sum(c.msgcount for c in connections),
+                                    unit=" msg", desc="import rosbag", disable=not progress, mininterval=1.0,
+                                    leave=False):
+        try:
+            msg = reader.deserialize(raw, conn.msgtype)
+        except Exception as exc:  # rosbags' AnyReaderError (e.g. no definition of the type), or a truncated
+            raise ImportError_(f"{conn.topic}: a {conn.msgtype} message at {received} ns cannot be read: "  # message
+                               f"{exc}") from None
+        yield conn, received, msg
+
+
 def _collect(reader, wanted: dict[str, str], cfg: dict[str, str], progress: bool) -> dict[str, list]:
     """role -> list of (stamp ns, receive ns, values) read from the bag, in the node's units and order
     (imu: FLU specific force then rates; attitude: quaternion x, y, z, w; velocities: linear x, y, z)."""
@@ -169,18 +188,8 @@ def _collect(reader, wanted: dict[str, str], cfg: dict[str, str], progress: bool
     for role, topic in wanted.items():
         by_topic[topic].append(role)
     rows: dict[str, list] = {role: [] for role in wanted}
-    connections = [c for c in reader.connections if c.topic in by_topic]
-    total = sum(c.msgcount for c in connections)
-    from tqdm import tqdm
-
     rho = float(cfg["air_density"])
-    for conn, received, raw in tqdm(reader.messages(connections=connections), total=total, unit=" msg",
-                                    desc="import rosbag", disable=not progress, mininterval=1.0, leave=False):
-        try:
-            msg = reader.deserialize(raw, conn.msgtype)
-        except Exception as exc:  # rosbags' AnyReaderError, or a truncated message's struct/index error
-            raise ImportError_(f"{conn.topic}: a {conn.msgtype} message at {received} ns cannot be read: "
-                               f"{exc}") from None
+    for conn, received, msg in _messages(reader, by_topic, progress):
         for role in by_topic[conn.topic]:
             if role == "imu":
                 a, w = msg.linear_acceleration, msg.angular_velocity
@@ -271,15 +280,8 @@ def _read_px4(reader, topics: dict[str, str], params: dict[str, str], progress: 
                            f"vehicle_local_position); its topics: {', '.join(sorted(topics)) or 'none'}")
     by_topic = {topic: name for name, topic in names.items()}
     rows: dict[str, list] = collections.defaultdict(list)
-    connections = [c for c in reader.connections if c.topic in by_topic]
-    from tqdm import tqdm
-
-    for conn, _, raw in tqdm(reader.messages(connections=connections), total=sum(c.msgcount for c in connections),
-                             unit=" msg", desc="import rosbag", disable=not progress, mininterval=1.0, leave=False):
-        try:
-            rows[by_topic[conn.topic]].append(_flatten(reader.deserialize(raw, conn.msgtype)))
-        except Exception as exc:  # rosbags' AnyReaderError: no definition of a px4_msgs type in the bag
-            raise ImportError_(f"{conn.topic}: a {conn.msgtype} message cannot be read: {exc}") from None
+    for conn, _, msg in _messages(reader, by_topic, progress):
+        rows[by_topic[conn.topic]].append(_flatten(msg))
     data = {name: {k: np.array([r.get(k, np.nan) for r in msgs]) for k in msgs[0]} for name, msgs in rows.items()}
     imported = px4.from_topics(data, params["pitot"], rho, f"{path}: ", "the bag")
     imported.notes.insert(0, "profile px4: " + ", ".join(f"{name} {topic} ({len(rows[name])} msgs)"
@@ -327,13 +329,12 @@ def read(path, profile: str = "auto", params: dict[str, str] | None = None, prog
 
     t_imu, imu = _series(rows["imu"], t0_ns)
     t_att, quat = _series(rows["attitude"], t0_ns)
-    norms = np.linalg.norm(quat, axis=1)
-    good = np.abs(norms - 1.0) < 0.1
+    good, quat = unit_quaternions(quat)
     if good.sum() < 2:
         raise ImportError_(f"{wanted['attitude']}: no orientation in the messages (quaternion norms not 1)")
     if not good.all():
         notes.append(f"{int((~good).sum())} attitude messages without a valid orientation left out")
-    t_att, quat = t_att[good], quat[good] / norms[good, None]
+    t_att = t_att[good]
     t_vel, vel = _series(rows["gnss_velocity"], t0_ns)
     if cfg["gnss_velocity_frame"] == "body_flu":  # rotated with the attitude at each velocity's stamp
         inside = (t_vel >= t_att[0]) & (t_vel <= t_att[-1]) & covered(t_att, t_vel)
