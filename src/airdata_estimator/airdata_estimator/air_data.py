@@ -424,12 +424,13 @@ class AirDataEstimator:
         self.gust_mean = GustMean(settings.gust_mean_tau, settings.dt) if settings.gust_mean_tau > 0.0 else None
         self._yaw = math.nan  # rad, the newest heading, unwrapped since the start or a reset
         self._yaw_low = self._yaw_high = math.nan  # its range since then (gamma_observable_heading)
-        # turbulence_w6 measured: W6 from the estimate's vertical turbulence (kept across resets)
-        self.turbulence = MeasuredW6(settings.turbulence_w6_tau, settings.dt) if settings.turbulence_w6 == "measured" else None
+        # turbulence_w6 measured or capped: W6 from the estimate's vertical turbulence (kept across resets)
+        self.turbulence = (MeasuredW6(settings.turbulence_w6_tau, settings.dt, settings.turbulence_w6 == "capped")
+                           if settings.turbulence_w6 in ("measured", "capped") else None)
 
     @property
     def w6_measured(self) -> float | None:
-        """The measured W6, m/s (turbulence_meter.MeasuredW6); None unless turbulence_w6 is measured
+        """The measured W6, m/s (turbulence_meter.MeasuredW6); None unless turbulence_w6 is measured or capped
         and there has been a valid estimate."""
         return None if self.turbulence is None else self.turbulence.value
 

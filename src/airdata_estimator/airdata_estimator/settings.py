@@ -23,6 +23,7 @@ class SettingsError(ValueError):
 
 
 SOLVER_NAMES = ("ipopt", "fast", "rti")
+W6_MODES = ("auto", "measured", "capped")  # Settings.turbulence_w6 other than a number
 
 
 @dataclasses.dataclass(frozen=True)
@@ -69,9 +70,19 @@ class Settings:
     # sysid scenario in W6 4-6.6 it gave false lift-check faults on 4 of 9 flights (auto: 1; 1 of 18
     # against 0 since the slow-flight scaling, pitot_fault_airspeed_power);
     # the notes, "A measured W6".
+    # Or "capped" (shipped in `real` since 2026-12-22): "auto"'s value, but at most
+    # turbulence_w6_margin times the measured one (W6 = 10 RMS(w_t), a plain mean over the first
+    # turbulence_w6_tau s of valid estimates, first order over tau after; "auto" alone until
+    # then). The measurement only lowers W6, where the air is clearly calmer than the wind says:
+    # in a 10.5-m/s wind with W6 2.3 and realistic sensors, "auto" left gamma 3.5 % high and the
+    # airspeed 0.63 m/s RMSE, the true W6 0.12 m/s. The margin keeps the measurement from
+    # talking itself down: a W6 assumed too low shrinks the estimated w_t, which would lower it
+    # again ("measured" from a start at the floor: seed 701, W6 7.9, measured 0.4-1.0, alpha
+    # 5.3 deg RMSE against auto's 0.42). The notes, "Turbulence lighter than the wind".
     turbulence_w6: str = "auto"
     turbulence_w6_min: float = 1.0  # m/s
     turbulence_w6_tau: float = 60.0  # s
+    turbulence_w6_margin: float = 1.5  # "capped": W6 at most this times the measured one
     arrival_mean: str = "predicted"  # "predicted" (eq. 39-40) or "updated" (standard UKF)
     # How the NLP of each tick is solved (mhe.py, SOLVERS): "ipopt" = the paper's
     # formulation (collocation states as variables, exact Hessian) solved by IPOPT to
@@ -404,14 +415,17 @@ class Settings:
             raise SettingsError("'sqp_tol' must be positive")
         if self.window < 1 or self.collocation_degree < 1:
             raise SettingsError("'window' and 'collocation_degree' must be at least 1")
-        if self.turbulence_w6 not in ("auto", "measured"):
+        if self.turbulence_w6 not in W6_MODES:
             try:
                 if not float(self.turbulence_w6) >= 0.0:
                     raise ValueError
             except ValueError:
-                raise SettingsError("'turbulence_w6' must be auto, measured or a non-negative number of m/s") from None
+                raise SettingsError("'turbulence_w6' must be auto, measured, capped or a non-negative number "
+                                    "of m/s") from None
         if not self.turbulence_w6_tau > 0.0:
             raise SettingsError("'turbulence_w6_tau' must be positive")
+        if not self.turbulence_w6_margin >= 1.0:
+            raise SettingsError("'turbulence_w6_margin' must be at least 1")
         if self.solver not in SOLVER_NAMES:
             raise SettingsError(f"'solver' must be one of {', '.join(SOLVER_NAMES)}, not {self.solver!r}")
         if self.arrival_mean not in ("predicted", "updated"):
@@ -443,13 +457,19 @@ class Settings:
 
     def w6(self, steady_wind_ned, measured: float | None = None) -> float:
         """W6 for the turbulence intensity, m/s (see turbulence_w6): with "measured", the
-        ``measured`` value (MeasuredW6.value) floored at turbulence_w6_min, "auto"'s value while
-        there is none (None)."""
-        if self.turbulence_w6 == "measured" and measured is not None:
+        ``measured`` value (MeasuredW6.value) floored at turbulence_w6_min; with "capped", "auto"'s
+        value at most turbulence_w6_margin times ``measured`` (floored); either "auto"'s value
+        while there is none (None)."""
+        if self.turbulence_w6 not in W6_MODES:
+            return float(self.turbulence_w6)
+        auto = max(self.turbulence_w6_min, float((steady_wind_ned[0] ** 2 + steady_wind_ned[1] ** 2) ** 0.5))
+        if measured is None:
+            return auto
+        if self.turbulence_w6 == "measured":
             return max(self.turbulence_w6_min, float(measured))
-        if self.turbulence_w6 in ("auto", "measured"):
-            return max(self.turbulence_w6_min, float((steady_wind_ned[0] ** 2 + steady_wind_ned[1] ** 2) ** 0.5))
-        return float(self.turbulence_w6)
+        if self.turbulence_w6 == "capped":
+            return max(self.turbulence_w6_min, min(auto, self.turbulence_w6_margin * float(measured)))
+        return auto
 
     def replace(self, **changes) -> "Settings":
         return dataclasses.replace(self, **changes)

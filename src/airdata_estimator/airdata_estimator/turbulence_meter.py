@@ -41,23 +41,42 @@ CLIP = 3.0
 
 class MeasuredW6:
     """W6 = 10 sqrt(mean of w_t^2), m/s (eq. 12 inverted; module docstring); ``value`` is None
-    until the first valid estimate."""
+    until the first valid estimate.
 
-    def __init__(self, tau: float, dt: float):
+    ``from_data`` (Settings.turbulence_w6 "capped"): the mean starts from the estimates
+    themselves, not from ``start_w6``: a plain mean over the first ``tau`` seconds of valid
+    estimates, first order over ``tau`` after, and ``value`` is None until those ``tau`` seconds
+    are in. (At the first valid estimate the steady wind is still near its prior of zero, so
+    "auto"'s start would be the floor, and an intensity started too low keeps the estimated w_t
+    small: on a straight flight in W6 7.9, seed 701, "measured" read 0.4-1.0 all flight.)"""
+
+    def __init__(self, tau: float, dt: float, from_data: bool = False):
         self.alpha = min(1.0, dt / tau)  # first-order weight per tick
+        self.from_data = from_data
+        self._warmup = max(1, int(math.ceil(tau / dt - 1e-9)))  # ticks of the plain mean (from_data)
+        self._n = 0  # valid estimates taken in
         self._mean_square: float | None = None  # (m/s)^2
 
     def update(self, e: Estimate, start_w6: float) -> None:
         """One tick: ``e``'s vertical turbulence (NED down, m/s) into the mean; ``start_w6``
-        (m/s) sets the mean at the first valid estimate. Invalid estimates are skipped."""
+        (m/s) sets the mean at the first valid estimate (not with ``from_data``). Invalid
+        estimates are skipped."""
         if not e.valid:
             return
         w_t = float(e.x[2])
+        self._n += 1
         if self._mean_square is None:
-            self._mean_square = (0.1 * start_w6) ** 2
-        w_t2 = min(w_t * w_t, CLIP ** 2 * self._mean_square)  # a diverging solve's w_t: at most CLIP sigma
-        self._mean_square += self.alpha * (w_t2 - self._mean_square)
+            self._mean_square = w_t * w_t if self.from_data else (0.1 * start_w6) ** 2
+            if self.from_data:
+                return
+        w_t2 = w_t * w_t
+        if not (self.from_data and self._n <= self._warmup):  # (the plain mean: no mean to clip against yet)
+            w_t2 = min(w_t2, CLIP ** 2 * self._mean_square)  # a diverging solve's w_t: at most CLIP sigma
+        a = max(self.alpha, 1.0 / self._n) if self.from_data else self.alpha
+        self._mean_square += a * (w_t2 - self._mean_square)
 
     @property
     def value(self) -> float | None:
-        return None if self._mean_square is None else 10.0 * math.sqrt(self._mean_square)
+        if self._mean_square is None or (self.from_data and self._n < self._warmup):
+            return None
+        return 10.0 * math.sqrt(self._mean_square)

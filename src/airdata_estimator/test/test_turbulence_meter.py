@@ -21,7 +21,7 @@ def test_settings_w6_measured_falls_back_to_auto_and_is_floored():
     assert s.w6(wind, 0.3) == pytest.approx(s.turbulence_w6_min)
     assert load_settings("default").w6(wind, 2.5) == pytest.approx(5.0)  # auto ignores it
     assert load_settings("default", turbulence_w6="7").w6(wind, 2.5) == pytest.approx(7.0)
-    with pytest.raises(SettingsError, match="auto, measured or"):
+    with pytest.raises(SettingsError, match="auto, measured, capped or"):
         load_settings("default", turbulence_w6="gusty")
     with pytest.raises(SettingsError, match="turbulence_w6_tau"):
         load_settings("default", turbulence_w6="measured", turbulence_w6_tau=0.0)
@@ -65,3 +65,35 @@ def test_one_wild_solve_moves_the_measured_w6_by_little():
     for _ in range(100):
         steady.update(_estimate(0.6), start_w6=6.0)
     assert steady.value == pytest.approx(6.0, rel=1e-9)
+
+
+def test_settings_w6_capped_only_lowers_auto():
+    """capped: auto's |steady wind|, at most turbulence_w6_margin (1.5) times the measured W6,
+    floored; never above auto; auto's value while there is no measurement."""
+    s = load_settings("default", turbulence_w6="capped")
+    wind = (6.0, 8.0, 0.0)  # auto: 10 m/s
+    assert s.w6(wind) == pytest.approx(10.0)
+    assert s.w6(wind, 2.0) == pytest.approx(3.0)  # 1.5 x 2
+    assert s.w6(wind, 9.0) == pytest.approx(10.0)  # turbulence stronger than the wind: auto's
+    assert s.w6(wind, 0.1) == pytest.approx(s.turbulence_w6_min)
+    assert s.replace(turbulence_w6_margin=2.0).w6(wind, 2.0) == pytest.approx(4.0)
+    with pytest.raises(SettingsError, match="turbulence_w6_margin"):
+        load_settings("default", turbulence_w6="capped", turbulence_w6_margin=0.9)
+
+
+def test_capped_meter_starts_from_the_data_after_a_plain_mean_over_tau():
+    """from_data: no value for the first tau seconds of valid estimates (600 ticks at 10 Hz),
+    then the plain mean square of those ticks (here w_t alternating +-0.4 m/s after one 0: W6 about 4,
+    whatever start_w6 says, and a first w_t of 0, the prior's, does not clip the rest), first
+    order over tau after; invalid estimates do not count."""
+    meter = MeasuredW6(tau=60.0, dt=0.1, from_data=True)
+    meter.update(_estimate(0.0), start_w6=1.0)
+    for k in range(598):
+        meter.update(_estimate(0.4 if k % 2 else -0.4), start_w6=1.0)
+        meter.update(_estimate(50.0, valid=False), start_w6=1.0)
+        assert meter.value is None
+    meter.update(_estimate(0.4), start_w6=1.0)
+    mean_square = 0.16 * 599 / 600
+    assert meter.value == pytest.approx(10.0 * math.sqrt(mean_square), rel=1e-12)
+    meter.update(_estimate(0.0), start_w6=1.0)  # first order now: 1/600 of the way to 0
+    assert meter.value == pytest.approx(10.0 * math.sqrt(mean_square * (1.0 - 1.0 / 600.0)), rel=1e-12)
