@@ -107,32 +107,62 @@ def test_in_calm_air_the_lift_line_holds_through_steady_circles(tmp_path):
     assert m["alpha_valid"]["share_valid"] >= 0.95
 
 
+def _real_with_w6(tmp_path, mode: str) -> str:
+    """``real`` with ``turbulence_w6: <mode>`` in place of its own (capped), as a YAML path."""
+    real = (ROOT / "src/airdata_estimator/airdata_estimator/config/real.yaml").read_text()
+    assert "\nturbulence_w6: capped\n" in real
+    path = tmp_path / f"real_{mode}.yaml"
+    path.write_text(real.replace("\nturbulence_w6: capped\n", f"\nturbulence_w6: {mode}\n"))
+    return str(path)
+
+
+def _estimate_metrics(tmp_path, flight, config: str, *flags: str) -> dict:
+    est, metrics = tmp_path / "est.csv", tmp_path / "m.json"
+    r = airdata("estimate", str(flight), "--config", config, *flags, "--out", str(est))
+    assert r.returncode == 0, r.stderr
+    r = airdata("evaluate", str(est), "--truth", str(flight), "--json", str(metrics))
+    assert r.returncode == 0, r.stderr
+    return json.loads(metrics.read_text())
+
+
 def test_in_strong_wind_and_light_turbulence_a_measured_w6_keeps_the_airspeed(tmp_path):
     """11.3 m/s of wind in light turbulence (W6 2.2), realistic sensors, 400 s: ``auto`` takes
     W6 = the estimated steady wind (about 11), the estimator believes in gusts that are not there
     and gamma drifts 4 % high (measured on this flight: 1.171 against the effective 1.128;
     airspeed 0.56 m/s RMSE after 100 s, its 2-sigma band covering 80 % of the ticks). With
     ``turbulence_w6: measured`` (W6 = 10 RMS of the estimated vertical turbulence,
-    turbulence_meter.py): 0.12 m/s, gamma 1.130, covered throughout."""
+    turbulence_meter.py): 0.12 m/s, gamma 1.130, covered throughout. ``real``'s ``capped``
+    (auto's W6, at most 1.5 times the measured one, from 60 s on) barely acts here: 0.547 m/s,
+    gamma 1.168 (set in the first minute, before the cap can bind); it must not cost anything."""
     flight = tmp_path / "flight.csv"
     r = airdata("simulate", "--sensors", "realistic", "--duration", "400", "--seed", "410", "--wind-speed", "11.3",
                 "--wind-from", "252", "--w6", "2.2", "--out", str(flight))
     assert r.returncode == 0, r.stderr
-    real = (ROOT / "src/airdata_estimator/airdata_estimator/config/real.yaml").read_text()
-    assert "\nturbulence_w6: auto\n" in real
-    measured = tmp_path / "measured.yaml"
-    measured.write_text(real.replace("\nturbulence_w6: auto\n", "\nturbulence_w6: measured\n"))
-    m = {}
-    for config in ("real", str(measured)):
-        est, metrics = tmp_path / "est.csv", tmp_path / "m.json"
-        r = airdata("estimate", str(flight), "--config", config, "--out", str(est))
-        assert r.returncode == 0, r.stderr
-        r = airdata("evaluate", str(est), "--truth", str(flight), "--json", str(metrics))
-        assert r.returncode == 0, r.stderr
-        m[config] = json.loads(metrics.read_text())
-    auto, meas = m["real"], m[str(measured)]
+    auto, meas, capped = (_estimate_metrics(tmp_path, flight, c) for c in
+                          (_real_with_w6(tmp_path, "auto"), _real_with_w6(tmp_path, "measured"), "real"))
     assert meas["rmse"]["airspeed_mps"] < 0.5 * auto["rmse"]["airspeed_mps"]
     assert meas["rmse"]["airspeed_mps"] <= 0.2 and meas["coverage_2sigma"]["airspeed_mps"] >= 0.95
+    assert capped["rmse"]["airspeed_mps"] <= auto["rmse"]["airspeed_mps"]
+
+
+def test_capped_w6_takes_the_turbulence_down_where_the_air_is_calmer_than_the_wind(tmp_path):
+    """Seed 709 of the batch never chosen on (docs/realistic-sensors-notes.md, "Turbulence
+    lighter than the wind": the paper's mission in 10.5 m/s of wind from 111 deg, W6 2.3, its
+    own pitot scale, offset and GNSS latency, estimated as ``import`` says, ``--gnss-latency
+    auto``): ``auto`` left gamma 1.278 against the effective 1.235 and the airspeed 0.63 m/s RMSE
+    after 100 s; ``real``'s ``capped`` 1.257 and 0.40 (the true W6 fixed: 0.12)."""
+    flight = tmp_path / "flight.csv"
+    r = airdata("simulate", "--scenario", "paper", "--duration", "600", "--seed", "709", "--wind-speed", "10.5",
+                "--wind-from", "111", "--w6", "2.3", "--sensors", "realistic", "--sensor",
+                "gnss_velocity_latency=0.198", "--sensor", "pitot_scale=1.223", "--sensor", "pitot_offset=-0.14",
+                "--out", str(flight))
+    assert r.returncode == 0, r.stderr
+    auto, capped = (_estimate_metrics(tmp_path, flight, c, "--gnss-latency", "auto")
+                    for c in (_real_with_w6(tmp_path, "auto"), "real"))
+    assert capped["rmse"]["airspeed_mps"] < 0.75 * auto["rmse"]["airspeed_mps"]
+    eff = capped["coefficients"]["gamma_effective_truth"]
+    assert abs(capped["coefficients"]["gamma_final"] - eff) < 0.75 * abs(auto["coefficients"]["gamma_final"] - eff)
+    assert capped["rmse"]["alpha_aero_deg"] < capped["baselines"]["alpha_aero_deg"]
 
 
 def test_a_gnss_latency_unlike_the_configs_is_measured_warned_about_and_used_on_request(tmp_path):

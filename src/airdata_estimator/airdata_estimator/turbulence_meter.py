@@ -23,6 +23,15 @@ the turbulence light (those four flights: 0.12-0.19 m/s), but on the sysid scena
 W6 4-6.6 the lift check called a healthy pitot faulty on 4 of 9 flights (``auto``: 1; since the
 slow-flight scaling of 2026-12-20, 1 of 18 against 0), and
 where ``auto`` is right it is no better (docs/realistic-sensors-notes.md, "A measured W6").
+Nor is the feedback safe from below: started at the floor (the steady wind is still near zero
+at the first valid estimate), an intensity assumed too low keeps the estimated w_t small, and
+the measurement stays low (a straight flight in W6 7.9, seed 701: 0.4-1.0 all flight).
+
+``turbulence_w6: capped`` (in ``real`` since 2026-12-22) uses the measurement only to take
+"auto"'s value down, to ``turbulence_w6_margin`` (1.5) times it, never up; its meter
+(``from_data``) starts from the estimates of the first ``turbulence_w6_tau`` seconds, made
+under "auto", not from a guess (docs/realistic-sensors-notes.md, "Turbulence lighter than the
+wind").
 """
 from __future__ import annotations
 
