@@ -150,7 +150,7 @@ def test_capped_w6_takes_the_turbulence_down_where_the_air_is_calmer_than_the_wi
     lighter than the wind": the paper's mission in 10.5 m/s of wind from 111 deg, W6 2.3, its
     own pitot scale, offset and GNSS latency, estimated as ``import`` says, ``--gnss-latency
     auto``): ``auto`` left gamma 1.278 against the effective 1.235 and the airspeed 0.63 m/s RMSE
-    after 100 s; ``real``'s ``capped`` 1.257 and 0.40 (the true W6 fixed: 0.12)."""
+    after 100 s; ``real``'s ``capped`` 1.257 and 0.41 (the true W6 fixed: 0.12)."""
     flight = tmp_path / "flight.csv"
     r = airdata("simulate", "--scenario", "paper", "--duration", "600", "--seed", "709", "--wind-speed", "10.5",
                 "--wind-from", "111", "--w6", "2.3", "--sensors", "realistic", "--sensor",

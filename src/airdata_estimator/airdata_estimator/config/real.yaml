@@ -144,13 +144,13 @@ arrival_mean: predicted
 # 3.5 % high and an airspeed of 0.63 m/s RMSE, 0.12 with the true W6, and with the paper's
 # perfect sensors and no turbulence at all gamma was still 3.6 % high (the true W6: 0.2 %).
 # capped takes auto's value down to 1.5 times the W6 measured from the estimate's own vertical
-# turbulence, never up. On 16 random flights never chosen on (seeds 700-715) it changed five,
-# the ones whose turbulence was lighter than the wind: airspeed 0.63 -> 0.40 (709), 0.66 ->
-# 0.43 m/s (715, and its drift found 10.1 -> 5.8 s after it showed), 0.13 -> 0.10, 0.21 ->
-# 0.17, 0.41 -> 0.38; alpha_aero there -0.13 to +0.12 deg. Unchanged to the digit:
-# reproduce-realistic (W6 = the wind) and seven sysid flights in 5-12 m/s but one (462, W6 0.2:
-# airspeed 0.19 -> 0.10), their false faults included. The notes, "Turbulence lighter than the
-# wind".
+# turbulence, never up. On 16 random flights never chosen on (seeds 700-715) the airspeed moved
+# by more than 0.01 m/s on five, the ones whose turbulence was lighter than the wind: 0.63 ->
+# 0.41 (709), 0.66 -> 0.43 m/s (715, and its drift found 10.1 -> 5.8 s after it showed), 0.13 ->
+# 0.10, 0.21 -> 0.19, 0.41 -> 0.38; alpha_aero there -0.13 to +0.12 deg. reproduce-realistic
+# (W6 = the wind): one seed of five moved, every verdict kept; seven sysid flights in 5-12 m/s:
+# within 0.02 m/s but one (462, W6 0.2: airspeed 0.19 -> 0.10), their false faults to the tick.
+# The notes, "Turbulence lighter than the wind".
 turbulence_w6: capped
 turbulence_w6_min: 1.0
 gnss_velocity_latency: 0.1
