@@ -88,25 +88,6 @@ def test_bad_sensor_and_fault_options(args, message, tmp_path):
     assert len(lines) == 1 and message in lines[0] and "Traceback" not in r.stderr
 
 
-def test_in_calm_air_the_lift_line_holds_through_steady_circles(tmp_path):
-    """No wind, no turbulence (W6 0), realistic sensors, 300 s: during the paper flight's steady
-    circles f_z barely moves, and with the turn's arrival weight c = 1 the GNSS velocity noise
-    slid K*C_Lalpha toward 0 along the mean lift's line (real.yaml, lift_excitation_fz). Measured
-    on this flight (seed 204, after 100 s): alpha_aero 0.56 deg RMSE, valid on every tick; with
-    lift_excitation_fz 0 5.48 deg, alpha_valid on 40 %; "no wind" 0.83 deg."""
-    flight, est, metrics = tmp_path / "flight.csv", tmp_path / "est.csv", tmp_path / "m.json"
-    r = airdata("simulate", "--sensors", "realistic", "--wind-speed", "0", "--w6", "0", "--seed", "204",
-                "--duration", "300", "--out", str(flight))
-    assert r.returncode == 0, r.stderr
-    r = airdata("estimate", str(flight), "--config", "real", "--out", str(est))
-    assert r.returncode == 0, r.stderr
-    r = airdata("evaluate", str(est), "--truth", str(flight), "--json", str(metrics))
-    assert r.returncode == 0, r.stderr
-    m = json.loads(metrics.read_text())
-    assert m["rmse"]["alpha_aero_deg"] < m["baselines"]["alpha_aero_deg"]
-    assert m["alpha_valid"]["share_valid"] >= 0.95
-
-
 def _real_with_w6(tmp_path, mode: str) -> str:
     """``real`` with ``turbulence_w6: <mode>`` in place of its own (capped), as a YAML path."""
     real = (ROOT / "src/airdata_estimator/airdata_estimator/config/real.yaml").read_text()
@@ -123,6 +104,21 @@ def _estimate_metrics(tmp_path, flight, config: str, *flags: str) -> dict:
     r = airdata("evaluate", str(est), "--truth", str(flight), "--json", str(metrics))
     assert r.returncode == 0, r.stderr
     return json.loads(metrics.read_text())
+
+
+def test_in_calm_air_the_lift_line_holds_through_steady_circles(tmp_path):
+    """No wind, no turbulence (W6 0), realistic sensors, 300 s: during the paper flight's steady
+    circles f_z barely moves, and with the turn's arrival weight c = 1 the GNSS velocity noise
+    slid K*C_Lalpha toward 0 along the mean lift's line (real.yaml, lift_excitation_fz). Measured
+    on this flight (seed 204, after 100 s): alpha_aero 0.56 deg RMSE, valid on every tick; with
+    lift_excitation_fz 0 5.48 deg, alpha_valid on 40 %; "no wind" 0.83 deg."""
+    flight = tmp_path / "flight.csv"
+    r = airdata("simulate", "--sensors", "realistic", "--wind-speed", "0", "--w6", "0", "--seed", "204",
+                "--duration", "300", "--out", str(flight))
+    assert r.returncode == 0, r.stderr
+    m = _estimate_metrics(tmp_path, flight, "real")
+    assert m["rmse"]["alpha_aero_deg"] < m["baselines"]["alpha_aero_deg"]
+    assert m["alpha_valid"]["share_valid"] >= 0.95
 
 
 def test_in_strong_wind_and_light_turbulence_a_measured_w6_keeps_the_airspeed(tmp_path):

@@ -463,13 +463,11 @@ class Settings:
         if self.turbulence_w6 not in W6_MODES:
             return float(self.turbulence_w6)
         auto = max(self.turbulence_w6_min, float((steady_wind_ned[0] ** 2 + steady_wind_ned[1] ** 2) ** 0.5))
-        if measured is None:
+        if measured is None or self.turbulence_w6 == "auto":
             return auto
         if self.turbulence_w6 == "measured":
             return max(self.turbulence_w6_min, float(measured))
-        if self.turbulence_w6 == "capped":
-            return max(self.turbulence_w6_min, min(auto, self.turbulence_w6_margin * float(measured)))
-        return auto
+        return max(self.turbulence_w6_min, min(auto, self.turbulence_w6_margin * float(measured)))  # capped
 
     def replace(self, **changes) -> "Settings":
         return dataclasses.replace(self, **changes)

@@ -74,10 +74,8 @@ class MeasuredW6:
             return
         w_t = float(e.x[2])
         self._n += 1
-        if self._mean_square is None:
-            self._mean_square = w_t * w_t if self.from_data else (0.1 * start_w6) ** 2
-            if self.from_data:
-                return
+        if self._mean_square is None:  # from_data: the first tick's weight is 1 (the plain mean)
+            self._mean_square = 0.0 if self.from_data else (0.1 * start_w6) ** 2
         w_t2 = w_t * w_t
         if not (self.from_data and self._n <= self._warmup):  # (the plain mean: no mean to clip against yet)
             w_t2 = min(w_t2, CLIP ** 2 * self._mean_square)  # a diverging solve's w_t: at most CLIP sigma
