@@ -80,6 +80,11 @@ def test_estimator_node_on_the_simulator(launch, ros):
         e = offline[round(_t(m), 3)].estimate
         assert (m.airspeed, m.alpha_aero, m.alpha_wind, m.beta) == pytest.approx(
             (e.airspeed, e.alpha_aero, e.alpha_wind, e.beta), abs=1e-7), (_t(m), missed, timer_formed[:5])
+        assert m.vertical_wind_valid == offline[round(_t(m), 3)].wind_d_valid, _t(m)
+    # the vertical wind (above_noise.py): nothing in the first minute, then up in this W6 = 6 m/s
+    # turbulence (sigma_w 0.6 m/s), where the estimate's vertical wind is well above its noise
+    assert not any(m.vertical_wind_valid for m in air if _t(m) < 60.0)
+    assert all(m.vertical_wind_valid for m in air if _t(m) >= 120.0)
     # accuracy, on any machine: after 100 s of simulation time the core stepped with every
     # sample is within 0.5 m/s of the true airspeed and 1 deg of the true alpha on every tick
     # (at most 0.205 m/s, 0.898 deg). The node's own estimates are that core's on the ticks it

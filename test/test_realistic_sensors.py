@@ -72,6 +72,15 @@ def test_the_log_does_not_reveal_the_fault_and_the_estimate_has_the_new_columns(
     assert all(math.isfinite(float(r[c])) for r in rows for c in ("airspeed", "alpha_aero", "stall_margin",
                                                                   "stall_margin_std", "beta_std"))
     assert set(m["coverage_2sigma"]) >= {"airspeed_mps", "alpha_aero_deg", "alpha_wind_deg", "beta_deg"}
+    # the vertical wind in W6 = 6 (sigma_w 0.6 m/s): above its noise, up where the pitot is
+    # healthy after the first minute, and there better than "no vertical wind"; never while
+    # the pitot is withheld (above_noise.py, air_data.py)
+    assert {r["wind_d_valid"] for r in rows} == {"0", "1"}
+    assert all(r["wind_d_valid"] == "0" for r in rows if r["pitot_fault"] == "1" or float(r["t"]) < 60.0)
+    healthy = [r["wind_d_valid"] == "1" for r in rows if float(r["t"]) >= 100.0 and r["pitot_fault"] == "0"]
+    assert sum(healthy) >= 0.9 * len(healthy)
+    v = m["wind_d_valid"]
+    assert v["rmse_valid_mps"] < v["baseline_valid_mps"]
 
 
 @pytest.mark.parametrize("args, message", [
@@ -119,6 +128,9 @@ def test_in_calm_air_the_lift_line_holds_through_steady_circles(tmp_path):
     m = _estimate_metrics(tmp_path, flight, "real")
     assert m["rmse"]["alpha_aero_deg"] < m["baselines"]["alpha_aero_deg"]
     assert m["alpha_valid"]["share_valid"] >= 0.95
+    # no vertical wind at all: the estimate's is noise, loses to zero, and says so (above_noise.py)
+    assert m["rmse"]["wind_d_mps"] > m["baselines"]["wind_d_mps"]
+    assert m["wind_d_valid"]["share_valid"] <= 0.05
 
 
 def test_in_strong_wind_and_light_turbulence_a_measured_w6_keeps_the_airspeed(tmp_path):

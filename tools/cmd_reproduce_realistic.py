@@ -34,7 +34,8 @@ import sys
 import tempfile
 import time
 
-OUTPUTS = ("alpha_aero_deg", "alpha_wind_deg", "beta_deg", "airspeed_mps", "wind_n_mps", "wind_e_mps")  # wind: total
+OUTPUTS = ("alpha_aero_deg", "alpha_wind_deg", "beta_deg", "airspeed_mps", "wind_n_mps", "wind_e_mps",
+           "wind_d_mps")  # wind: total
 # the steady wind too, in the table: per axis against no wind, which is exact on an axis the
 # simulated steady wind does not have (north here); the rule "beats doing nothing" takes it as
 # a horizontal vector instead (printed below the table)
@@ -94,13 +95,13 @@ def estimate_and_score(path, settings, skip: float, fault_at: float | None = Non
     late = cols["t"] >= 200.0
     return {"rmse": ev.rmse, "baselines": ev.baselines, "coverage": ev.coverage, "beta_valid": ev.beta_valid,
             "wind_valid": ev.wind_valid, "alpha_valid": ev.alpha_valid,
-            "airspeed_valid": ev.airspeed_valid, "pitot_fault": ev.pitot_fault, "coefficients": ev.coefficients,
+            "airspeed_valid": ev.airspeed_valid, "wind_d_valid": ev.wind_d_valid, "pitot_fault": ev.pitot_fault, "coefficients": ev.coefficients,
             "gamma_after_200s": float(np.median(cols["gamma"][late])) if late.any() else None}
 
 
 FLAGS = {"beta_deg": ("beta_valid", "deg"), "wind_n_mps": ("wind_valid", "n_mps"), "wind_e_mps": ("wind_valid", "e_mps"),
          "alpha_aero_deg": ("alpha_valid", "aero_deg"), "alpha_wind_deg": ("alpha_valid", "wind_deg"),
-         "airspeed_mps": ("airspeed_valid", "mps")}
+         "airspeed_mps": ("airspeed_valid", "mps"), "wind_d_mps": ("wind_d_valid", "mps")}
 
 
 def _earns_its_place(r: dict, key: str) -> bool:
@@ -180,7 +181,7 @@ def main(args: argparse.Namespace) -> int:
           + (f"; the simulated steady wind has no {' or '.join(lacks)} component, so per axis no wind is exact there)"
              if lacks else ")"))
     print()
-    for flag in ("beta_valid", "alpha_valid", "wind_valid", "airspeed_valid"):
+    for flag in ("beta_valid", "alpha_valid", "wind_valid", "airspeed_valid", "wind_d_valid"):
         shares = [100 * r[flag]["share_valid"] for r in acc if r.get(flag)]
         if shares:
             print(f"{flag} on {_mean_sd(shares)} % of the ticks")

@@ -111,6 +111,13 @@ better than doing nothing. The steady wind is not flagged by it. ``alpha_valid``
 standard deviation is at most ``Settings.alpha_valid_std`` (2 deg). ``airspeed_valid``: the
 estimate is valid and the airspeed's standard deviation is at most
 ``Settings.airspeed_valid_std`` (1.5 m/s): with 3b, not before the heading has swept.
+``wind_d_valid``: the vertical (total) wind beats "no vertical wind" by the estimate's own
+statistics (above_noise.py: its mean square over ``Settings.wind_d_valid_tau``, 60 s, above
+twice its mean variance, not before 60 s of such ticks since the start or a reset), the
+estimate is valid and the pitot healthy. In calm or light air the estimate is noise and zero
+is better; while the pitot is withheld the airspeed comes from the same lift line as alpha,
+and on two sysid flights in strong wind (seeds 456 and 469, offline) the vertical wind of those
+ticks lost to zero where the healthy ticks' beat it; the statistic takes in healthy ticks only.
 
 Divergence: the estimator never publishes a non-finite estimate, and it starts again from its
 prior (a fresh estimator, ``resets`` counted, ``reset_reason`` said) when its estimate is not
@@ -139,12 +146,13 @@ from .samples import (COLUMNS, Estimate, Sample, input_vector, measurement_vecto
                       with_imu_pitch_offset, wrap_angle)
 from .settings import Settings
 from .turbulence_meter import MeasuredW6
+from .above_noise import AboveNoise
 
 WIND_STD_COLUMNS = ("wind_n_std", "wind_e_std", "wind_d_std")  # the total wind's (NED, m/s)
 # the outputs' columns in the order they were added (older estimate CSVs end after a group)
 OUTPUT_COLUMN_GROUPS = (("airspeed_std", "alpha_aero_std", "alpha_wind_std", "beta_std", "pitot_fault", "beta_valid",
                          "stall_margin", "stall_margin_std", "stall_warning"), WIND_STD_COLUMNS, ("wind_valid",),
-                        ("alpha_valid",), ("airspeed_valid",))
+                        ("alpha_valid",), ("airspeed_valid",), ("wind_d_valid",))
 OUTPUT_COLUMNS = sum(OUTPUT_COLUMN_GROUPS, ())
 ALL_COLUMNS = COLUMNS + OUTPUT_COLUMNS  # an estimate row then its outputs (AirData.full_row)
 
@@ -166,13 +174,14 @@ class AirData:
     wind_valid: bool  # the total wind: valid and its horizontal standard deviation <= wind_valid_std
     alpha_valid: bool  # valid and alpha_aero's standard deviation <= alpha_valid_std
     airspeed_valid: bool  # valid and the airspeed's standard deviation <= airspeed_valid_std
+    wind_d_valid: bool  # the vertical wind beats zero (above_noise.py), valid, the pitot healthy
 
     def row(self) -> list[float]:
         """The values of OUTPUT_COLUMNS."""
         return [self.airspeed_std, self.alpha_aero_std, self.alpha_wind_std, self.beta_std,
                 float(self.pitot_fault), float(self.beta_valid), self.stall_margin, self.stall_margin_std,
                 float(self.stall_warning), *np.sqrt(np.diag(self.wind_cov)), float(self.wind_valid),
-                float(self.alpha_valid), float(self.airspeed_valid)]
+                float(self.alpha_valid), float(self.airspeed_valid), float(self.wind_d_valid)]
 
     def full_row(self) -> list[float]:
         """The values of ALL_COLUMNS."""
@@ -427,6 +436,8 @@ class AirDataEstimator:
         # turbulence_w6 measured or capped: W6 from the estimate's vertical turbulence (kept across resets)
         self.turbulence = (MeasuredW6(settings.turbulence_w6_tau, settings.dt, settings.turbulence_w6 == "capped")
                            if settings.turbulence_w6 in ("measured", "capped") else None)
+        # wind_d_valid's statistic (above_noise.py), of the published vertical wind and its std
+        self.vertical = AboveNoise(settings.wind_d_valid_tau, settings.dt) if settings.wind_d_valid_tau > 0.0 else None
 
     @property
     def w6_measured(self) -> float | None:
@@ -459,6 +470,8 @@ class AirDataEstimator:
         self.last_pull_t = -math.inf
         if self.gust_mean is not None:
             self.gust_mean.reset()
+        if self.vertical is not None:
+            self.vertical.reset()
         self._yaw = self._yaw_low = self._yaw_high = math.nan
 
     def _diverged(self, e: Estimate, sample: Sample) -> str:
@@ -597,6 +610,8 @@ class AirDataEstimator:
         e = with_lift_line_floor(e, kcl0_std_min, s.kclalpha_std_floor)
         alpha_s, alpha_s_std = stall_alpha_estimate(e.alpha_aero, sd["alpha_aero"], e.alpha_wind, sd["alpha_wind"])
         margin = alpha_s - s.stall_alpha
+        if self.vertical is not None and e.valid and not fault:
+            self.vertical.update(float(e.wind[2]), math.sqrt(max(float(sd["wind_cov"][2, 2]), 0.0)))
         return AirData(
             estimate=e, airspeed_std=sd["airspeed"], alpha_aero_std=sd["alpha_aero"], alpha_wind_std=sd["alpha_wind"],
             beta_std=sd["beta"], wind_cov=sd["wind_cov"], pitot_fault=fault, pitot_status=self.monitor.status,
@@ -605,4 +620,5 @@ class AirDataEstimator:
             stall_warning=bool(e.valid and margin + 2.0 * alpha_s_std > 0.0),
             wind_valid=bool(e.valid and horizontal_std(sd["wind_cov"]) <= s.wind_valid_std),
             alpha_valid=bool(e.valid and sd["alpha_aero"] <= s.alpha_valid_std),
-            airspeed_valid=bool(e.valid and sd["airspeed"] <= s.airspeed_valid_std))
+            airspeed_valid=bool(e.valid and sd["airspeed"] <= s.airspeed_valid_std),
+            wind_d_valid=bool(e.valid and not fault and (self.vertical is None or self.vertical.up)))

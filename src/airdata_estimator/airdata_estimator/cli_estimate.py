@@ -3,7 +3,7 @@
 The CSV has ``samples.COLUMNS`` (the estimate), then ``air_data.OUTPUT_COLUMNS`` (standard
 deviations of airspeed, alphas and beta; pitot_fault, beta_valid, stall_margin,
 stall_margin_std, stall_warning; the total wind's standard deviations and wind_valid;
-alpha_valid, airspeed_valid), then
+alpha_valid, airspeed_valid; wind_d_valid), then
 the solver's columns ``EXTRA``.
 
 The GNSS velocity's latency is measured from the log's own kinematics on every run

@@ -448,6 +448,7 @@ class EstimatorNode(Node):
         air.alpha_valid = out.alpha_valid  # falls where alpha_aero's std exceeds alpha_valid_std (air_data.py)
         air.wind_valid = out.wind_valid  # the total wind's horizontal std within wind_valid_std (air_data.py)
         air.beta_valid = out.beta_valid  # falls where the lateral wind is not observable (air_data.py)
+        air.vertical_wind_valid = out.wind_d_valid  # the vertical wind beats zero (above_noise.py)
         air.pitot_fault = out.pitot_fault
         air.stall_margin, air.stall_margin_variance = out.stall_margin, out.stall_margin_std ** 2
         air.stall_warning = out.stall_warning

@@ -12,7 +12,8 @@ the coverage of the 2-sigma band is the share of evaluated ticks whose error is 
 2 standard deviations (about 95 % if the standard deviation is right). Sideslip is also
 scored on the ticks flagged ``beta_valid`` only, against the baseline on the same ticks, both
 alphas on the ticks flagged ``alpha_valid``, the total wind's north and east components on
-the ticks flagged ``wind_valid``, and the airspeed on the ticks flagged ``airspeed_valid``.
+the ticks flagged ``wind_valid``, its vertical component on the ticks flagged ``wind_d_valid``,
+and the airspeed on the ticks flagged ``airspeed_valid``.
 With a ``pitot_fault`` column and the log's ``true_pitot`` (what a healthy pitot would read),
 pitot faults are scored: a fault is visible from the first second in which the reading
 (mean over 1 s) is off the healthy reading by more than ``VISIBLE_MPS`` or missing; detection
@@ -120,6 +121,7 @@ class Evaluation:
     wind_valid: dict[str, float] = dataclasses.field(default_factory=dict)
     alpha_valid: dict[str, float] = dataclasses.field(default_factory=dict)
     airspeed_valid: dict[str, float] = dataclasses.field(default_factory=dict)
+    wind_d_valid: dict[str, float] = dataclasses.field(default_factory=dict)
     stall: dict[str, float | None] = dataclasses.field(default_factory=dict)  # the stall margin's warnings
 
     def as_json(self) -> dict:
@@ -127,7 +129,7 @@ class Evaluation:
                 "coefficients": self.coefficients, "ticks_evaluated": self.n_ticks,
                 "coverage_2sigma": self.coverage, "beta_valid": self.beta_valid, "pitot_fault": self.pitot_fault,
                 "wind_valid": self.wind_valid, "alpha_valid": self.alpha_valid,
-                "airspeed_valid": self.airspeed_valid, "stall": self.stall}
+                "airspeed_valid": self.airspeed_valid, "wind_d_valid": self.wind_d_valid, "stall": self.stall}
 
 
 def _on_flagged(flag: np.ndarray, keep: np.ndarray, err: dict, base: dict, names: dict[str, str]) -> dict[str, float]:
@@ -215,6 +217,8 @@ def evaluate(est: dict[str, np.ndarray], truth: dict[str, np.ndarray], skip_s: f
                    if "alpha_valid" in est else {})
     airspeed_valid = (_on_flagged(est["airspeed_valid"], keep, err, base, {"airspeed_mps": "mps"})
                       if "airspeed_valid" in est else {})
+    wind_d_valid = (_on_flagged(est["wind_d_valid"], keep, err, base, {"wind_d_mps": "mps"})
+                    if "wind_d_valid" in est else {})
     if "true_pitot" in tr:
         ur = tr["true_airspeed"] * np.cos(tr["true_alpha"]) * np.cos(tr["true_beta"])
         healthy = keep & (np.abs(tr["pitot"] - tr["true_pitot"]) < VISIBLE_MPS)
@@ -241,7 +245,7 @@ def evaluate(est: dict[str, np.ndarray], truth: dict[str, np.ndarray], skip_s: f
     series = {"t": t, **{f"err_{k}": v for k, v in err.items()}, "wind_err_body": body_err.reshape(-1, 3),
               **{k: est[k] for k in ("kcl0", "kclalpha", "gamma", "kcl0_std", "kclalpha_std", "gamma_std")}}
     return Evaluation(skip_s, rmse, baselines, coefficients, int(keep.sum()), series, coverage, beta_valid,
-                      pitot_fault, wind_valid, alpha_valid, airspeed_valid, stall)
+                      pitot_fault, wind_valid, alpha_valid, airspeed_valid, wind_d_valid, stall)
 
 
 def fault_visible(t: np.ndarray, pitot: np.ndarray, true_pitot: np.ndarray) -> np.ndarray:
@@ -307,7 +311,8 @@ def format_table(ev: Evaluation, label: str = "estimate") -> str:
                                        (("alpha_aero ", "aero_deg", "deg"), ("alpha_wind ", "wind_deg", "deg"))),
                                       ("wind_valid", ev.wind_valid, "the total wind",
                                        (("n ", "n_mps", "m/s"), ("e ", "e_mps", "m/s"))),
-                                      ("airspeed_valid", ev.airspeed_valid, "airspeed", (("", "mps", "m/s"),))):
+                                      ("airspeed_valid", ev.airspeed_valid, "airspeed", (("", "mps", "m/s"),)),
+                                      ("wind_d_valid", ev.wind_d_valid, "the vertical wind", (("", "mps", "m/s"),))):
         if scores:
             lines.append(_flagged_line(flag, scores, what, parts))
     if ev.pitot_fault:

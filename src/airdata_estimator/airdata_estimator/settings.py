@@ -226,6 +226,11 @@ class Settings:
     # 2026-12-19): mostly where one course leaves gamma unknown (gamma_observable_heading).
     # 1.5 m/s is what the realistic-sensors issue asks of the airspeed during a pitot fault.
     airspeed_valid_std: float = 1.5
+    # s: wind_d_valid (the vertical wind; ours, 2026-12-22) is up where the estimate is valid,
+    # the pitot healthy, and the vertical wind's mean square over this time exceeds twice its
+    # mean variance (above_noise.py: then it beats "no vertical wind"), not before this much of
+    # healthy flight since the start or a reset. 0: that test off (valid and healthy only).
+    wind_d_valid_tau: float = 60.0
     # Pitot monitor (pitot_monitor.py): e = Va_pitot / Va_lift - 1 smoothed over tau (s), minus its
     # long-term mean (over bias_tau, s; the running mean of the checks until it has bias_tau s of
     # them, held within +-threshold): above the threshold for fault_time (s) declares a fault,
@@ -374,6 +379,8 @@ class Settings:
                      "pitot_clear_time", "pitot_frozen_window", "pitot_frozen_min_motion"):
             if not getattr(self, name) > 0.0:
                 raise SettingsError(f"'{name}' must be positive")
+        if not self.wind_d_valid_tau >= 0.0:
+            raise SettingsError("'wind_d_valid_tau' must be non-negative (0: off)")
         if not (self.divergence_threshold >= 0.0 and self.divergence_time > 0.0):
             raise SettingsError("'divergence_threshold' must be non-negative (0: off), 'divergence_time' positive")
         if not self.fz_huber_k >= 0.0:

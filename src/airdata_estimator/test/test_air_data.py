@@ -639,6 +639,27 @@ def test_wind_valid_falls_where_the_lateral_gust_is_not_known_to_wind_valid_std(
     assert outs[-1].estimate.valid and outs[-1].wind_valid == valid
 
 
+def test_wind_d_valid_needs_a_vertical_wind_above_its_noise_a_minute_in_and_a_healthy_pitot(monkeypatch):
+    """wind_d_valid (above_noise.py): in still air the estimate's vertical wind is noise around
+    zero and the flag stays down; with the test off (wind_d_valid_tau 0) it is "valid and the
+    pitot healthy"; a detector saying up is not enough while the pitot is withheld."""
+    from airdata_estimator.air_data import OUTPUT_COLUMNS
+    air = AirDataEstimator("mhe", load_settings("default"))
+    outs = [air.step(_sample(0.1 * k)) for k in range(700)]
+    assert outs[-1].estimate.valid and not any(o.wind_d_valid for o in outs)
+    assert air.vertical.ratio < 1.5  # the estimate's mean square about its variance: noise
+    assert outs[-1].row()[OUTPUT_COLUMNS.index("wind_d_valid")] == 0.0
+    air = AirDataEstimator("mhe", load_settings("default", wind_d_valid_tau=0.0))
+    assert air.vertical is None
+    outs = [air.step(_sample(0.1 * k)) for k in range(40)]
+    assert [o.wind_d_valid for o in outs] == [o.estimate.valid and not o.pitot_fault for o in outs]
+    assert outs[-1].wind_d_valid and outs[-1].row()[OUTPUT_COLUMNS.index("wind_d_valid")] == 1.0
+    air = AirDataEstimator("mhe", load_settings("default"))
+    monkeypatch.setattr(type(air.vertical), "up", property(lambda self: True))
+    outs = [air.step(_sample(0.1 * k, pitot=math.nan if k >= 30 else None)) for k in range(40)]
+    assert outs[29].wind_d_valid and outs[-1].pitot_fault and not outs[-1].wind_d_valid
+
+
 def test_an_estimate_without_the_newer_columns_still_reads(tmp_path):
     """evaluate reads estimates written before the outputs, the wind's standard deviations or
     wind_valid existed."""

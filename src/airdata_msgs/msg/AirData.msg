@@ -47,10 +47,15 @@ float64[9] wind_turbulent_covariance
 # airspeed_valid falls where the airspeed's standard deviation exceeds airspeed_valid_std
 # (1.5 m/s): with the real preset, until the heading has swept 180 deg since the start, since
 # on one course the pitot scale and the wind along it cannot be told apart.
+# vertical_wind_valid (wind.z) falls where the vertical wind does not beat "no vertical wind"
+# by the estimate's own statistics: its mean square over the estimator's wind_d_valid_tau
+# (60 s) within twice its mean variance (calm or light air, where it is noise), in the first
+# 60 s of healthy flight, and while pitot_fault is true.
 bool airspeed_valid
 bool alpha_valid
 bool beta_valid
 bool wind_valid
+bool vertical_wind_valid
 # True while the pitot reading is judged inconsistent (blocked, drifting or missing);
 # airspeed then comes from the aerodynamic model.
 bool pitot_fault

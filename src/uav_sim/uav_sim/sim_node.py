@@ -178,6 +178,7 @@ class SimNode(Node):
         _set_vector(truth.wind_steady, ned_to_enu(s.wind_steady))
         _set_vector(truth.wind_turbulent, ned_to_enu(s.wind - s.wind_steady))
         truth.airspeed_valid = truth.alpha_valid = truth.beta_valid = truth.wind_valid = True
+        truth.vertical_wind_valid = True
         self.pub_truth.publish(truth)
 
         coef = AeroCoefficients()
