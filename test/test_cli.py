@@ -251,6 +251,15 @@ def test_real_flight_import_estimate_and_compare_with_ardupilot(tmp_path):
     assert airdata("import", "alfa", str(ALFA), "--out", str(flight)).returncode == 0
     r = airdata("estimate", str(flight), "--config", "real", "--out", str(est))
     assert r.returncode == 0 and "0 resets to the prior" in r.stdout, r.stderr
+    # each flag's share, from the estimate CSV's columns; the vertical wind here is its noise
+    # (0.27 m/s RMS against a standard deviation of 0.20 after the first minute): never valid
+    import csv
+    with open(est) as fh:
+        rows = list(csv.DictReader(fh))
+    shares = {f: round(100 * sum(float(row[f]) for row in rows) / len(rows)) for f in
+              ("airspeed_valid", "alpha_valid", "beta_valid", "wind_valid", "wind_d_valid")}
+    assert "estimate: flagged valid on " + ", ".join(f"{f} {v} %" for f, v in shares.items()) in r.stdout, r.stdout
+    assert shares["wind_d_valid"] == 0 and shares["airspeed_valid"] > 90
     # the log's own kinematics: its raw GNSS horizontal velocity 0.138 +- 0.010 s late, its vertical
     # velocity (the autopilot's fused one; the raw message has none) 0.001 +- 0.017 s: real's 0.1 s
     # for both is warned about (README "GNSS latency")

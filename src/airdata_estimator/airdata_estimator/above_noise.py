@@ -16,9 +16,11 @@ the truth's mean square) exactly where
 
 Where the error is rather independent of the estimate (an optimal estimator's shrinkage), the
 truth's mean square is the estimate's plus the variance, and the same test asks it to be three
-variances: stricter, never looser. On those 16 flights (offline, the shipped estimates) the
-flag fell on all seven that lose and stayed up on 1.00, 0.93, 1.00, 0.76-0.86 of the healthy
-ticks of the five in turbulence (W6 4-10) that beat zero by a factor 2-4.
+variances: stricter, never looser. On those 16 flights the flag was down throughout on six of
+the seven that lose (on seed 713 up on 4 % of the ticks, and losing there: an error its
+standard deviation does not state), and up on 0.60-1.00 of the healthy ticks of the six in
+W6 5-9, where the estimate beats zero by a factor 1.2-4 (docs/realistic-sensors-notes.md,
+"The vertical wind's own flag").
 
 ``AboveNoise`` keeps the two means over ``tau`` seconds: a plain mean over the first ``tau``
 seconds, first order over ``tau`` after, and says nothing (``up`` False) until those first

@@ -90,6 +90,10 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--out", required=True, help="estimate CSV to write")
 
 
+# the outputs' validity flags (air_data.AirData), as the summary names them
+FLAGS = ("airspeed_valid", "alpha_valid", "beta_valid", "wind_valid", "wind_d_valid")
+
+
 def main(args: argparse.Namespace) -> int:
     if args.window is not None and args.window < 1:
         raise FlightLogError(f"--window must be at least 1, not {args.window}")
@@ -114,6 +118,7 @@ def main(args: argparse.Namespace) -> int:
         bar = tqdm(total=len(samples), unit="tick", desc=f"estimate {args.estimator}", file=sys.stderr)
     t0 = time.monotonic()
     times, failures, fault_ticks = [], 0, 0
+    flagged = dict.fromkeys(FLAGS, 0)  # ticks each validity flag was up
     try:
         with open(tmp, "w", newline="") as fh:
             writer = csv.writer(fh)
@@ -122,6 +127,8 @@ def main(args: argparse.Namespace) -> int:
                 air = estimator.step(sample)
                 e = air.estimate
                 fault_ticks += air.pitot_fault
+                for name in FLAGS:
+                    flagged[name] += getattr(air, name)
                 if e.valid:
                     times.append(e.solver.solve_time)
                     failures += not e.solver.success
@@ -143,4 +150,7 @@ def main(args: argparse.Namespace) -> int:
           f"max {np.max(ms):.1f} ms; {failures} solver failures; pitot declared faulty in {fault_ticks} ticks "
           f"({estimator.monitor.detections} detections); {estimator.resets} resets to the prior"
           f"{f' (last: {estimator.reset_reason})' if estimator.resets else ''}; {time.monotonic() - t0:.1f} s")
+    print("estimate: flagged valid on " + ", ".join(
+        f"{name} {100 * n / max(len(samples), 1):.0f} %" for name, n in flagged.items())
+        + " of the ticks (a flag down: not known to its bound, or no better than doing nothing; README)")
     return 0
