@@ -194,22 +194,28 @@ def wind_covariance(cov: np.ndarray) -> np.ndarray:
     return A @ cov @ A.T
 
 
-def with_steady_wind_floor(e: Estimate, floor: float, gamma_floor: float = 0.0) -> Estimate:
+def with_steady_wind_floor(e: Estimate, floor: float, gamma_floor: float = 0.0, gamma_lasting: float = 0.0) -> Estimate:
     """``e`` with floor^2 (m/s)^2 added to the steady wind's north and east variances
-    (``Settings.wind_s_std_floor``) and (gamma gamma_floor)^2 to gamma's
-    (``Settings.gamma_std_floor``, relative): the covariance as published. The outputs'
+    (``Settings.wind_s_std_floor``) and (gamma gamma_floor)^2 + (gamma gamma_lasting)^2 to
+    gamma's (``Settings.gamma_std_floor``, relative; ``gamma_lasting``, relative: the lasting
+    gust along the airspeed over the airspeed, d_Va / Va of gust_mean.py, the pitot scale's
+    error that the airspeed's standard deviation already holds): the covariance as published. The outputs'
     (output_uncertainty) take the estimator's own covariance and add the floors where they act:
     the wind's across the flight path only (along it the same error is the pitot scale's), the
     pitot scale's on the airspeed. (Until 2026-12-20 gamma was published with the estimator's
     variance alone: a median 0.22 % against errors of 0.8 % median and 3.5 % at the 90th
     percentile from the effective scale, on 177 replayed flights, so its 2-sigma band held it
-    on 35 % of the ticks after 200 s; with the floor 93 %.)"""
-    if floor <= 0.0 and gamma_floor <= 0.0:
+    on 35 % of the ticks after 200 s; with the floor 93 %. Until 2026-12-22 without
+    gamma_lasting: on 23 random flights never chosen on, gamma 2.7-4.7 % RMS off the effective
+    scale on eight in 6-12 m/s of wind, its band holding it on 0.12-0.82 of their ticks while
+    the airspeed's, which holds d_Va, held the airspeed on 0.84-1.00; docs/realistic-sensors-
+    notes.md, "Gamma's band and the lasting gust".)"""
+    if floor <= 0.0 and gamma_floor <= 0.0 and gamma_lasting == 0.0:
         return e
     cov = np.array(e.cov, float)
     cov[3, 3] += floor ** 2
     cov[4, 4] += floor ** 2
-    cov[NX + 5, NX + 5] += (float(e.p[5]) * gamma_floor) ** 2
+    cov[NX + 5, NX + 5] += float(e.p[5]) ** 2 * (gamma_floor ** 2 + gamma_lasting ** 2)
     return dataclasses.replace(e, cov=cov)
 
 
@@ -605,7 +611,10 @@ class AirDataEstimator:
         # moving the estimator, at least the fit's error (the estimate is then the fit's)
         pulled_lately = sample.t - self.last_pull_t <= s.cross_check_span
         floor = max(s.wind_s_std_floor, s.cross_check_fit_error) if pulled_lately else s.wind_s_std_floor
-        e = with_steady_wind_floor(e, floor, s.gamma_std_floor)
+        # gamma's error that the airspeed's standard deviation holds as the lasting gust along it
+        # (gust_mean.py: d_Va, what a wrong pitot scale looks like inside a window), relative
+        gamma_lasting = float(self.lasting[0]) / e.airspeed if e.airspeed > 0.0 else 0.0
+        e = with_steady_wind_floor(e, floor, s.gamma_std_floor, gamma_lasting)
         kcl0_std_min = abs(float(e.p[4])) * sd["alpha_aero"] if s.kcl0_std_from_alpha else 0.0
         e = with_lift_line_floor(e, kcl0_std_min, s.kclalpha_std_floor)
         alpha_s, alpha_s_std = stall_alpha_estimate(e.alpha_aero, sd["alpha_aero"], e.alpha_wind, sd["alpha_wind"])

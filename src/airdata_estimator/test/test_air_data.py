@@ -538,6 +538,30 @@ def test_the_pitot_scale_floor_widens_gamma_as_published_and_nothing_else_there(
     np.testing.assert_array_equal(floored.cov[keep][:, keep], plain.cov[keep][:, keep])
 
 
+def test_the_lasting_gust_along_the_airspeed_widens_gamma_as_published_by_its_share_of_the_airspeed():
+    """gust_mean_tau on: gamma's published variance also takes (gamma d_Va / Va)^2, the lasting
+    gust along the airspeed (gust_mean.py) that the airspeed's standard deviation holds, relative.
+    A reading 5 % high with the pitot scale held (default: gamma known) is taken up as a gust
+    along body x (its mean over these 6 s -0.29 m/s); the estimate itself is the same with the
+    term or without."""
+    def run(tau):
+        air = AirDataEstimator("mhe", load_settings("default", gamma_std_floor=0.015, gust_mean_tau=tau))
+        outs = [air.step(_sample(0.1 * k, pitot_factor=1.05)) for k in range(60)]
+        return air, outs[-1].estimate
+    air, with_gust = run(60.0)
+    _, without = run(0.0)
+    np.testing.assert_array_equal(with_gust.p, without.p)
+    d_va = float(air.lasting[0])
+    assert d_va < -0.2
+    extra = (with_gust.p[5] * d_va / with_gust.airspeed) ** 2
+    assert with_gust.p_std[5] ** 2 - without.p_std[5] ** 2 == pytest.approx(extra, rel=1e-9)
+    from airdata_estimator.air_data import with_steady_wind_floor
+    e = _estimate(0.0)
+    widened = with_steady_wind_floor(e, 0.0, 0.015, 0.02)
+    assert widened.cov[8, 8] - e.cov[8, 8] == pytest.approx(GAMMA ** 2 * (0.015 ** 2 + 0.02 ** 2), rel=1e-12)
+    assert with_steady_wind_floor(e, 0.0, 0.0, 0.0) is e
+
+
 def test_the_lift_line_floors_widen_the_lift_coefficients_as_published_and_nothing_else():
     """with_lift_line_floor: K*C_L0's variance at least kcl0_std_min^2, (K*C_Lalpha slope_floor)^2
     added to K*C_Lalpha's; the estimate and the rest of the covariance unchanged. In the

@@ -54,8 +54,11 @@ def test_offsets_are_each_output_minus_its_value_with_the_steady_wind_alone():
 
 
 def test_the_estimate_is_unchanged_and_only_the_standard_deviations_grow():
-    """Two AirDataEstimators, gust_mean_tau off and on, on the same samples: the same estimates;
-    the airspeed's variance larger by the lasting d_Va^2 exactly."""
+    """Two AirDataEstimators, gust_mean_tau off and on, on the same samples: the same estimates
+    but for gamma's published standard deviation; the airspeed's variance larger by the lasting
+    d_Va^2 exactly, gamma's by (gamma d_Va / Va)^2 (air_data.with_steady_wind_floor)."""
+    from airdata_estimator.samples import COLUMNS
+    i_gamma_std = COLUMNS.index("gamma_std")
     def sample(k):
         t = 0.1 * k
         gust = 0.8 * math.sin(0.3 * t) + 0.5  # a gust along the flight path with a lasting part
@@ -66,8 +69,12 @@ def test_the_estimate_is_unchanged_and_only_the_standard_deviations_grow():
     on = AirDataEstimator("mhe", load_settings("default", gust_mean_tau=5.0))
     for k in range(80):
         a, b = off.step(sample(k)), on.step(sample(k))
-        assert a.estimate.row() == b.estimate.row()
+        ra, rb = a.estimate.row(), b.estimate.row()
+        assert ra[:i_gamma_std] + ra[i_gamma_std + 1:] == rb[:i_gamma_std] + rb[i_gamma_std + 1:]
     assert b.estimate.valid and np.all(on.lasting != 0.0)
+    gamma, va = b.estimate.p[5], b.estimate.airspeed
+    assert b.estimate.p_std[5] ** 2 - a.estimate.p_std[5] ** 2 == pytest.approx((gamma * on.lasting[0] / va) ** 2,
+                                                                                  rel=1e-9)
     assert b.airspeed_std ** 2 - a.airspeed_std ** 2 == pytest.approx(on.lasting[0] ** 2, rel=1e-9)
     assert b.alpha_aero_std ** 2 - a.alpha_aero_std ** 2 == pytest.approx(on.lasting[1] ** 2, rel=1e-9)
     assert np.all(off.lasting == 0.0)
