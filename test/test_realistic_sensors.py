@@ -200,3 +200,26 @@ def test_a_gnss_latency_unlike_the_configs_is_measured_warned_about_and_used_on_
     assert "using the config's 0.100 s. WARNING" in lines[()]
     assert f"using {measured:.3f} s (--gnss-latency auto)" in lines[("--gnss-latency", "auto")]
     assert alpha[("--gnss-latency", "auto")] < 0.8 * alpha[()]
+
+
+def test_gammas_band_holds_the_pitot_scale_where_it_converges_slowly(tmp_path):
+    """Seed 707 of the batch never chosen on (docs/realistic-sensors-notes.md, "Gamma's band and
+    the lasting gust": the paper's mission in 6.8 m/s of wind from 6 deg, W6 5.2, its own pitot
+    scale, offset and GNSS latency, ``--gnss-latency auto``): the first straight leg starts gamma
+    31 % low and it converges over minutes (-6.5 % of the effective scale at 100 s, -2.5 % from
+    400 s). The 1.5 % floor alone held it on 0.73 of the ticks after 100 s; with the lasting gust
+    along the airspeed in its variance, 1.00. Here: the error is beyond the floor's band on a
+    fifth of the healthy ticks or more, and the published band still holds it on 90 % or more."""
+    flight, est = tmp_path / "flight.csv", tmp_path / "est.csv"
+    r = airdata("simulate", "--scenario", "paper", "--duration", "600", "--seed", "707", "--wind-speed", "6.8",
+                "--wind-from", "6", "--w6", "5.2", "--sensors", "realistic", "--sensor",
+                "gnss_velocity_latency=0.212", "--sensor", "pitot_scale=1.063", "--sensor", "pitot_offset=-0.33",
+                "--out", str(flight))
+    assert r.returncode == 0, r.stderr
+    m = _estimate_metrics(tmp_path, flight, "real", "--gnss-latency", "auto")
+    eff = m["coefficients"]["gamma_effective_truth"]
+    with open(est) as fh:
+        rows = [r for r in csv.DictReader(fh) if float(r["t"]) >= 100.0 and r["pitot_fault"] == "0"]
+    beyond_floor = [abs(float(r["gamma"]) - eff) > 2.0 * 0.015 * float(r["gamma"]) for r in rows]
+    assert sum(beyond_floor) >= 0.2 * len(rows)
+    assert m["coverage_2sigma"]["gamma"] >= 0.9

@@ -137,6 +137,7 @@ import math
 
 import numpy as np
 
+from .above_noise import AboveNoise
 from .circle_fit import CircleFit, disagreement_covariance, pull_toward_fit
 from .estimators import make_estimator
 from .gust_mean import GustMean, gust_offsets, lift_drift_fraction, lift_line_q
@@ -146,7 +147,6 @@ from .samples import (COLUMNS, Estimate, Sample, input_vector, measurement_vecto
                       with_imu_pitch_offset, wrap_angle)
 from .settings import Settings
 from .turbulence_meter import MeasuredW6
-from .above_noise import AboveNoise
 
 WIND_STD_COLUMNS = ("wind_n_std", "wind_e_std", "wind_d_std")  # the total wind's (NED, m/s)
 # the outputs' columns in the order they were added (older estimate CSVs end after a group)
