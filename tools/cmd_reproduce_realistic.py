@@ -81,7 +81,7 @@ def simulate_flight(path, seed: int, duration: float, fault: str | None = None, 
 def estimate_and_score(path, settings, skip: float, fault_at: float | None = None) -> dict:
     """Estimate a logged flight as ``./airdata estimate`` does (pitot monitor + MHE) and score it
     (``fault_at``: the start of the flight's pitot fault, as ``evaluate --fault-at``)."""
-    from airdata_estimator.air_data import ALL_COLUMNS, AirDataEstimator
+    from airdata_estimator.air_data import ALL_COLUMNS, VALIDITY_FLAGS, AirDataEstimator
     from airdata_estimator.evaluation import evaluate, read_truth
     from airdata_estimator.flightlog import read_flight_log
     import numpy as np
@@ -93,9 +93,9 @@ def estimate_and_score(path, settings, skip: float, fault_at: float | None = Non
     cols = {c: rows[:, i] for i, c in enumerate(ALL_COLUMNS)}
     ev = evaluate(cols, truth, skip, fault_at=fault_at)
     late = cols["t"] >= 200.0
-    return {"rmse": ev.rmse, "baselines": ev.baselines, "coverage": ev.coverage, "beta_valid": ev.beta_valid,
-            "wind_valid": ev.wind_valid, "alpha_valid": ev.alpha_valid,
-            "airspeed_valid": ev.airspeed_valid, "wind_d_valid": ev.wind_d_valid, "pitot_fault": ev.pitot_fault, "coefficients": ev.coefficients,
+    return {"rmse": ev.rmse, "baselines": ev.baselines, "coverage": ev.coverage,
+            **{flag: getattr(ev, flag) for flag in VALIDITY_FLAGS}, "pitot_fault": ev.pitot_fault,
+            "coefficients": ev.coefficients,
             "gamma_after_200s": float(np.median(cols["gamma"][late])) if late.any() else None}
 
 
@@ -147,6 +147,8 @@ def _verdict(ok: bool) -> str:
 
 
 def main(args: argparse.Namespace) -> int:
+    from airdata_estimator.air_data import VALIDITY_FLAGS
+
     seeds = list(range(args.first_seed, args.first_seed + args.seeds))
     wind = (args.wind_speed, args.wind_from, args.w6)
     if not (wind[0] >= 0.0 and wind[2] >= 0.0):
@@ -181,7 +183,7 @@ def main(args: argparse.Namespace) -> int:
           + (f"; the simulated steady wind has no {' or '.join(lacks)} component, so per axis no wind is exact there)"
              if lacks else ")"))
     print()
-    for flag in ("beta_valid", "alpha_valid", "wind_valid", "airspeed_valid", "wind_d_valid"):
+    for flag in VALIDITY_FLAGS:
         shares = [100 * r[flag]["share_valid"] for r in acc if r.get(flag)]
         if shares:
             print(f"{flag} on {_mean_sd(shares)} % of the ticks")

@@ -154,6 +154,8 @@ OUTPUT_COLUMN_GROUPS = (("airspeed_std", "alpha_aero_std", "alpha_wind_std", "be
                          "stall_margin", "stall_margin_std", "stall_warning"), WIND_STD_COLUMNS, ("wind_valid",),
                         ("alpha_valid",), ("airspeed_valid",), ("wind_d_valid",))
 OUTPUT_COLUMNS = sum(OUTPUT_COLUMN_GROUPS, ())
+# AirData's validity flags (each also an OUTPUT_COLUMNS column and an Evaluation score)
+VALIDITY_FLAGS = ("airspeed_valid", "alpha_valid", "beta_valid", "wind_valid", "wind_d_valid")
 ALL_COLUMNS = COLUMNS + OUTPUT_COLUMNS  # an estimate row then its outputs (AirData.full_row)
 
 

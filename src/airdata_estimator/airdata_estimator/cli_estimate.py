@@ -26,7 +26,7 @@ import time
 
 import numpy as np
 
-from .air_data import ALL_COLUMNS, AirDataEstimator
+from .air_data import ALL_COLUMNS, VALIDITY_FLAGS, AirDataEstimator
 from .estimators import ESTIMATORS
 from .flightlog import FlightLogError, read_flight_log, read_kinematics
 from .gnss_latency import fit_gnss_latencies
@@ -90,10 +90,6 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--out", required=True, help="estimate CSV to write")
 
 
-# the outputs' validity flags (air_data.AirData), as the summary names them
-FLAGS = ("airspeed_valid", "alpha_valid", "beta_valid", "wind_valid", "wind_d_valid")
-
-
 def main(args: argparse.Namespace) -> int:
     if args.window is not None and args.window < 1:
         raise FlightLogError(f"--window must be at least 1, not {args.window}")
@@ -118,7 +114,7 @@ def main(args: argparse.Namespace) -> int:
         bar = tqdm(total=len(samples), unit="tick", desc=f"estimate {args.estimator}", file=sys.stderr)
     t0 = time.monotonic()
     times, failures, fault_ticks = [], 0, 0
-    flagged = dict.fromkeys(FLAGS, 0)  # ticks each validity flag was up
+    flagged = dict.fromkeys(VALIDITY_FLAGS, 0)  # ticks each validity flag was up
     try:
         with open(tmp, "w", newline="") as fh:
             writer = csv.writer(fh)
@@ -127,7 +123,7 @@ def main(args: argparse.Namespace) -> int:
                 air = estimator.step(sample)
                 e = air.estimate
                 fault_ticks += air.pitot_fault
-                for name in FLAGS:
+                for name in VALIDITY_FLAGS:
                     flagged[name] += getattr(air, name)
                 if e.valid:
                     times.append(e.solver.solve_time)

@@ -159,8 +159,8 @@ class Settings:
     # the steady wind alone): a lasting gust, which the turbulence model does not have, is what
     # a wrong pitot scale (airspeed) or lift line (alpha) looks like inside a window. Also along
     # body x and z of the total wind's covariance, and in gamma's variance as published
-    # (relative: the airspeed's offset over the airspeed; air_data.with_steady_wind_floor). The estimate is unchanged (but see
-    # lift_drift_Q). 0: off.
+    # (relative: the airspeed's offset over the airspeed; air_data.with_steady_wind_floor). The
+    # estimate is unchanged (but see lift_drift_Q). 0: off.
     gust_mean_tau: float = 0.0
     # The lift line drifts where the lasting gust says it is off (gust_mean.lift_line_q): the
     # per-tick process noise of K*C_L0 and K*C_Lalpha (Q's 7th and 8th) moves from Q's toward
