@@ -14,9 +14,18 @@
   <exec_depend>rosgraph_msgs</exec_depend>
   <exec_depend>diagnostic_msgs</exec_depend>
   <exec_depend>airdata_msgs</exec_depend>
+  <exec_depend>builtin_interfaces</exec_depend>
+  <exec_depend>ament_index_python</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
   <exec_depend>python3-scipy</exec_depend>
   <exec_depend>python3-yaml</exec_depend>
+  <exec_depend>casadi-pip</exec_depend>
+  <exec_depend>python3-matplotlib</exec_depend>
+  <exec_depend>python3-tqdm</exec_depend>
+  <!-- rosbags, pyulog and pymavlink (the log importers, imported only when used) are not
+       declared: rosdistro's rosdep/python.yaml as read (commit 000730dc) has no key for them,
+       and a key rosdep cannot resolve fails the whole install.
+       pip install rosbags pyulog pymavlink (requirements.txt pins them) -->
 
   <test_depend>python3-pytest</test_depend>
 

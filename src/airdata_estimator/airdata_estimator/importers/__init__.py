@@ -26,6 +26,17 @@ class Imported:
     notes: list[str]  # what was converted how, for the user
 
 
+def library(module: str, pip_name: str, source: str):
+    """Import the reader library of a log format, or say in one line how to install it: the
+    workspace's .venv has each (requirements.txt); a plain ROS 2 install may not (package.xml does
+    not declare rosbags, pyulog or pymavlink: rosdistro had no rosdep key for them, see its comment)."""
+    try:
+        return importlib.import_module(module)
+    except ModuleNotFoundError:
+        raise ImportError_(f"reading {source} needs the Python package '{pip_name}', which is not installed "
+                           f"(pip install {pip_name}; ./airdata setup installs it into .venv)") from None
+
+
 def get_importer(name: str):
     try:
         return importlib.import_module(IMPORTERS[name])

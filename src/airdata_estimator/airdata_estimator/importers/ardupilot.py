@@ -34,7 +34,7 @@ import numpy as np
 from scipy.spatial.transform import Rotation
 
 from ..ros_inputs import airspeed_from_differential_pressure
-from . import ImportError_, Imported, autopilot_params
+from . import ImportError_, Imported, autopilot_params, library
 from .resample import assemble, clean
 
 DESCRIPTION = "ArduPilot dataflash log (.bin): IMU, ATT, GPS, ARSP, POS, XKF2"
@@ -74,7 +74,7 @@ def _captured_stderr(into: list):
 def _read(path: pathlib.Path, progress: bool):
     """message -> (n, k) rows of FIELDS[message] (instance 0), the log's parameters, the messages
     whose format lacks a field read, and the bad bytes skipped (a torn or padded log)."""
-    from pymavlink import DFReader
+    DFReader = library("pymavlink.DFReader", "pymavlink", "ArduPilot dataflash logs")
     from tqdm import tqdm
 
     if not path.is_file():

@@ -27,7 +27,7 @@ import pathlib
 import numpy as np
 
 from ..ros_inputs import airspeed_from_differential_pressure
-from . import ImportError_, Imported, autopilot_params
+from . import ImportError_, Imported, autopilot_params, library
 from .resample import assemble, clean, unit_quaternions
 
 DESCRIPTION = "PX4 ULog (.ulg): sensor_combined, vehicle_attitude, GNSS, differential_pressure, local position, wind"
@@ -38,8 +38,7 @@ RELATIVE_TIMESTAMP_INVALID = 2147483647  # SensorCombined.msg
 
 
 def _open(path: pathlib.Path):
-    from pyulog import ULog
-
+    ULog = library("pyulog", "pyulog", "PX4 ULog files").ULog
     if not path.is_file():
         raise ImportError_(f"{path}: {'not a file' if path.exists() else 'no such file'} (give a PX4 .ulg log)")
     try:

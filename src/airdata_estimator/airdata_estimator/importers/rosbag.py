@@ -56,7 +56,7 @@ from scipy.spatial.transform import Rotation, Slerp
 
 from ..ros_inputs import (INPUT_KEYS, PROFILES, R_ENU_NED, R_FLU_FRD, airspeed_from_differential_pressure,
                           input_config)
-from . import ImportError_, Imported, air_density, autopilot_params, px4
+from . import ImportError_, Imported, air_density, autopilot_params, library, px4
 from .resample import RATE, assemble, clean, covered, quaternion_ned_frd, unit_quaternions
 
 DESCRIPTION = "ROS 2 bag (folder, .mcap or .db3) or ROS 1 .bag: the estimator node's topics or PX4's (--profile, -p)"
@@ -91,8 +91,9 @@ def _types(cfg: dict[str, str]) -> dict[str, tuple[str, ...]]:
 
 
 def _open(path: pathlib.Path):
-    from rosbags.highlevel import AnyReader, AnyReaderError
-    from rosbags.typesys import Stores, get_typestore
+    highlevel = library("rosbags.highlevel", "rosbags", "ROS bags")
+    AnyReader, AnyReaderError = highlevel.AnyReader, highlevel.AnyReaderError
+    typesys = library("rosbags.typesys", "rosbags", "ROS bags")
 
     if path.is_dir() and not (path / "metadata.yaml").exists():
         paths = sorted(path.glob("*.bag"))  # a ROS 1 recording split into files
@@ -105,7 +106,7 @@ def _open(path: pathlib.Path):
     else:
         raise ImportError_(f"{path}: not a bag (give a ROS 2 bag's folder, a .mcap or .db3 file, or a ROS 1 .bag)")
     try:
-        reader = AnyReader(paths, default_typestore=get_typestore(Stores.ROS2_JAZZY))
+        reader = AnyReader(paths, default_typestore=typesys.get_typestore(typesys.Stores.ROS2_JAZZY))
         reader.open()
     except (AnyReaderError, OSError, KeyError, ValueError) as exc:
         raise ImportError_(f"{path}: cannot read the bag: {exc}") from None
