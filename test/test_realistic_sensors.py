@@ -223,3 +223,30 @@ def test_gammas_band_holds_the_pitot_scale_where_it_converges_slowly(tmp_path):
     beyond_floor = [abs(float(r["gamma"]) - eff) > 2.0 * 0.015 * float(r["gamma"]) for r in rows]
     assert sum(beyond_floor) >= 0.2 * len(rows)
     assert m["coverage_2sigma"]["gamma"] >= 0.9
+
+
+FLAGS = {"airspeed_mps": "airspeed_valid", "alpha_aero_deg": "alpha_valid", "alpha_wind_deg": "alpha_valid",
+         "beta_deg": "beta_valid", "wind_n_mps": "wind_valid", "wind_e_mps": "wind_valid", "wind_d_mps": "wind_d_valid"}
+
+
+def test_a_survey_across_the_wind_keeps_the_rule_and_raises_no_false_fault(tmp_path):
+    """The survey mission (lawnmower legs north and south, 180-deg turns; scenarios.py), which
+    the estimator was never tuned on, with the default 6 m/s wind from 90 deg across the legs,
+    W6 6, realistic sensors, seed 3, 600 s. Each output beats doing nothing after 100 s, or is
+    flagged invalid (on at most 5 % of the ticks) with a 2-sigma band covering 90 % or more; no
+    false pitot fault; the airspeed at most a fifth of the raw pitot's error. Measured: airspeed
+    0.196 m/s (raw pitot 2.074), alpha_aero 1.31 deg (doing nothing 2.07: it beats it, but misses
+    the issue's 0.5 deg: the lift line set in the 80 s of straight flight before the first turn
+    keeps K*C_L0 at 0.025 against the 0.015 the flight shows; docs/realistic-sensors-notes.md,
+    "A survey mission"), beta 3.00 deg against 1.19 (flagged invalid throughout, covered on
+    1.00 of the ticks), the winds 0.51 / 0.67 / 0.33 m/s against 0.85 / 6.31 / 0.57."""
+    flight = tmp_path / "flight.csv"
+    r = airdata("simulate", "--scenario", "survey", "--sensors", "realistic", "--seed", "3", "--out", str(flight))
+    assert r.returncode == 0, r.stderr
+    m = _estimate_metrics(tmp_path, flight, "real")
+    rmse, base, cover = m["rmse"], m["baselines"], m["coverage_2sigma"]
+    for output, flag in FLAGS.items():
+        if rmse[output] >= base[output]:
+            assert m[flag]["share_valid"] <= 0.05 and cover[output] >= 0.9, (output, rmse[output], base[output])
+    assert m["pitot_fault"]["false_alarms"] == 0
+    assert rmse["airspeed_mps"] <= 0.2 * base["airspeed_mps"]

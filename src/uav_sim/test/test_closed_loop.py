@@ -110,3 +110,33 @@ def test_sysid_airspeeds_follow_the_airframe_and_slow_flight_holds_its_altitude(
     va = np.array([s.airspeed for s in samples])[slow]
     h = np.array([-s.position[2] for s in samples])[slow]
     assert abs(np.mean(va) - 25.0 * 12.0 / 18.0) < 0.2 and np.max(np.abs(h - 120.0)) < 2.0
+
+
+def test_survey_flies_its_lawnmower_legs_in_crosswind():
+    """The survey mission with the default 6 m/s wind from 90 deg (across its north-south legs)
+    and W6 6: the course of each 60-s leg held from 20 s after it starts (measured, seed 3:
+    within 0.4 deg) and through its 180-deg turns, the altitude within 0.4 m of 100, and each
+    turn steps over eastward, the same way right after a northbound leg and left after a
+    southbound one (measured 240-257 m: the 344-m air-relative turn diameter less the 180 m the
+    wind drifts the aircraft west in the turn's 30 s)."""
+    sim = Simulator(load_airframe("x8"), get_scenario("survey"), SimConfig(seed=3))
+    samples = sim.run(sim.scenario.duration)
+    t = np.array([s.t for s in samples])
+    east = np.array([s.position[1] for s in samples])
+    h = np.array([-s.position[2] for s in samples])
+    chi_err = np.degrees([wrap_angle(s.course - s.command.course) for s in samples])
+    assert sim.scenario.duration == 600.0 and t[-1] == pytest.approx(600.0)
+    middles = []
+    for k in range(7):  # legs 1-7 start at 20 + 90 k s
+        start = 20.0 + 90.0 * k
+        leg = (t > start + 20.0) & (t < start + 60.0)
+        assert np.max(np.abs(chi_err[leg])) < 2.0 and np.max(np.abs(h[leg] - 100.0)) < 2.0
+        commanded = np.degrees(sim.scenario.command(start + 30.0, 18.0).course)
+        assert commanded == pytest.approx(0.0 if k % 2 == 0 else 180.0)
+        middles.append(east[np.argmin(np.abs(t - (start + 40.0)))])
+    turns = np.zeros(t.shape, bool)
+    for k in range(6):
+        turns |= (t > 85.0 + 90.0 * k) & (t < 110.0 + 90.0 * k)
+    assert np.max(np.abs(chi_err[turns])) < 2.0
+    steps = np.diff(middles)
+    assert np.all((steps > 150.0) & (steps < 350.0))

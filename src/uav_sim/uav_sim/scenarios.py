@@ -39,6 +39,13 @@ they separate the pitch-rate lift from the elevator lift and the angle of attack
 (Until 2026-12-20 the airspeeds were these X8 m/s whatever the airframe: the Aerosonde,
 trimmed at 25 m/s, was flown at 12-18 m/s and hit the ground in the first circles.)
 
+``survey``: a mapping flight (lawnmower pattern), the mission small fixed-wing UAVs fly most:
+level at 100 m, straight legs of 60 s alternately north and south (course 0 and 180
+deg), joined by 180-deg turns of 30 s at 6 deg/s, right and left in turn (the step-over to
+the next line); no circles before the first leg, which starts at 20 s. 600 s in all, crabbed
+start. Straight flight on two opposite courses: the pitot scale is observable from the
+reversals, the crosswind only in the turns.
+
 480 s in all. It starts crabbed into the crosswind (``crab_start``): no start transient.
 ``paper`` and ``straight`` keep their historical start, nose on the course: the published
 results include the transient that follows (and lean on its early excitation: with a
@@ -149,6 +156,27 @@ SCENARIOS = {
         crab_start=True,
     ),
 }
+
+
+def _survey_phases(first_leg: float = 20.0, leg: float = 60.0, turn: float = 30.0, legs: int = 10) -> tuple[Phase, ...]:
+    """The ``survey`` lawnmower: ``legs`` straight legs of ``leg`` s alternately on course 0 and
+    180 deg from ``first_leg`` s on, each pair joined by a 180-deg turn of ``turn`` s, right
+    after a northbound leg and left after a southbound one."""
+    rate = math.pi / turn
+    phases = [Phase(0.0, 100.0, 0.0, 0.0, "level at 100 m, course 0")]
+    t = first_leg
+    for i in range(legs):
+        course = 0.0 if i % 2 == 0 else math.pi
+        phases.append(Phase(t, 100.0, course, 0.0, f"leg {i + 1}, course {math.degrees(course):.0f} deg"))
+        t += leg
+        if i < legs - 1:
+            phases.append(Phase(t, 100.0, course, rate if i % 2 == 0 else -rate, f"turn {i + 1}, {'right' if i % 2 == 0 else 'left'}"))
+            t += turn
+    return tuple(phases)
+
+
+SCENARIOS["survey"] = Scenario(name="survey", duration=600.0, start_altitude=100.0, start_course=0.0,
+                               phases=_survey_phases(), crab_start=True)
 
 
 class ScenarioError(ValueError):
