@@ -14,6 +14,8 @@ import subprocess
 
 import pytest
 
+from airdata_estimator.evaluation import FLAGGED
+
 ROOT = pathlib.Path(__file__).resolve().parent.parent
 
 
@@ -225,10 +227,6 @@ def test_gammas_band_holds_the_pitot_scale_where_it_converges_slowly(tmp_path):
     assert m["coverage_2sigma"]["gamma"] >= 0.9
 
 
-FLAGS = {"airspeed_mps": "airspeed_valid", "alpha_aero_deg": "alpha_valid", "alpha_wind_deg": "alpha_valid",
-         "beta_deg": "beta_valid", "wind_n_mps": "wind_valid", "wind_e_mps": "wind_valid", "wind_d_mps": "wind_d_valid"}
-
-
 def test_a_survey_across_the_wind_keeps_the_rule_and_raises_no_false_fault(tmp_path):
     """The survey mission (lawnmower legs north and south, 180-deg turns; scenarios.py), which
     the estimator was never tuned on, with the default 6 m/s wind from 90 deg across the legs,
@@ -245,7 +243,7 @@ def test_a_survey_across_the_wind_keeps_the_rule_and_raises_no_false_fault(tmp_p
     assert r.returncode == 0, r.stderr
     m = _estimate_metrics(tmp_path, flight, "real")
     rmse, base, cover = m["rmse"], m["baselines"], m["coverage_2sigma"]
-    for output, flag in FLAGS.items():
+    for output, (flag, _) in FLAGGED.items():
         if rmse[output] >= base[output]:
             assert m[flag]["share_valid"] <= 0.05 and cover[output] >= 0.9, (output, rmse[output], base[output])
     assert m["pitot_fault"]["false_alarms"] == 0

@@ -99,19 +99,16 @@ def estimate_and_score(path, settings, skip: float, fault_at: float | None = Non
             "gamma_after_200s": float(np.median(cols["gamma"][late])) if late.any() else None}
 
 
-FLAGS = {"beta_deg": ("beta_valid", "deg"), "wind_n_mps": ("wind_valid", "n_mps"), "wind_e_mps": ("wind_valid", "e_mps"),
-         "alpha_aero_deg": ("alpha_valid", "aero_deg"), "alpha_wind_deg": ("alpha_valid", "wind_deg"),
-         "airspeed_mps": ("airspeed_valid", "mps"), "wind_d_mps": ("wind_d_valid", "mps")}
-
-
 def _earns_its_place(r: dict, key: str) -> bool:
-    """``key`` beats its baseline on flight ``r``, or it has a validity flag (FLAGS) and beats the
+    """``key`` beats its baseline on flight ``r``, or it has a validity flag (evaluation.FLAGGED) and beats the
     baseline on the ticks it flags valid (or flags none), with a 2-sigma coverage >= 90 %."""
+    from airdata_estimator.evaluation import FLAGGED
+
     if r["rmse"][key] < r["baselines"][key]:
         return True
-    if key not in FLAGS or not r.get(FLAGS[key][0]):
+    if key not in FLAGGED or not r.get(FLAGGED[key][0]):
         return False
-    flag, suffix = r[FLAGS[key][0]], FLAGS[key][1]
+    flag, suffix = r[FLAGGED[key][0]], FLAGGED[key][1]
     valid_ok = flag["share_valid"] == 0.0 or flag[f"rmse_valid_{suffix}"] < flag[f"baseline_valid_{suffix}"]
     return valid_ok and (r["coverage"].get(key) or 0.0) >= 0.9
 

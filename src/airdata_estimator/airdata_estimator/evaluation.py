@@ -56,6 +56,10 @@ COVERED = {"airspeed_mps": "airspeed_std", "alpha_aero_deg": "alpha_aero_std", "
            "beta_deg": "beta_std", "wind_n_mps": "wind_n_std", "wind_e_mps": "wind_e_std", "wind_d_mps": "wind_d_std",
            "wind_s_n_mps": "wind_s_n_std", "wind_s_e_mps": "wind_s_e_std", "wind_s_d_mps": "wind_s_d_std",
            "stall_margin_deg": "stall_margin_std"}
+# metric -> (its validity flag, the key suffix of its scores on the flagged ticks, _on_flagged)
+FLAGGED = {"beta_deg": ("beta_valid", "deg"), "wind_n_mps": ("wind_valid", "n_mps"), "wind_e_mps": ("wind_valid", "e_mps"),
+           "alpha_aero_deg": ("alpha_valid", "aero_deg"), "alpha_wind_deg": ("alpha_valid", "wind_deg"),
+           "airspeed_mps": ("airspeed_valid", "mps"), "wind_d_mps": ("wind_d_valid", "mps")}
 VISIBLE_MPS = 1.0  # m/s: a pitot fault is visible once the reading is this far off the healthy one
 
 
@@ -209,16 +213,9 @@ def evaluate(est: dict[str, np.ndarray], truth: dict[str, np.ndarray], skip_s: f
         if std_name in est and k in err:
             scale = deg if k.endswith("_deg") else 1.0
             coverage[k] = _coverage(err[k][keep], est[std_name][keep] * scale)
-    beta_valid = _on_flagged(est["beta_valid"], keep, err, base, {"beta_deg": "deg"}) if "beta_valid" in est else {}
-    wind_valid = (_on_flagged(est["wind_valid"], keep, err, base, {"wind_n_mps": "n_mps", "wind_e_mps": "e_mps"})
-                  if "wind_valid" in est else {})
-    alpha_valid = (_on_flagged(est["alpha_valid"], keep, err, base, {"alpha_aero_deg": "aero_deg",
-                                                                     "alpha_wind_deg": "wind_deg"})
-                   if "alpha_valid" in est else {})
-    airspeed_valid = (_on_flagged(est["airspeed_valid"], keep, err, base, {"airspeed_mps": "mps"})
-                      if "airspeed_valid" in est else {})
-    wind_d_valid = (_on_flagged(est["wind_d_valid"], keep, err, base, {"wind_d_mps": "mps"})
-                    if "wind_d_valid" in est else {})
+    flagged = {flag: _on_flagged(est[flag], keep, err, base,
+                                 {metric: suffix for metric, (f, suffix) in FLAGGED.items() if f == flag})
+               if flag in est else {} for flag in dict.fromkeys(f for f, _ in FLAGGED.values())}
     if "true_pitot" in tr:
         ur = tr["true_airspeed"] * np.cos(tr["true_alpha"]) * np.cos(tr["true_beta"])
         healthy = keep & (np.abs(tr["pitot"] - tr["true_pitot"]) < VISIBLE_MPS)
@@ -244,8 +241,9 @@ def evaluate(est: dict[str, np.ndarray], truth: dict[str, np.ndarray], skip_s: f
     body_err = np.array([rotation_nb(r, p, y) @ e for r, p, y, e in zip(tr["roll"], tr["pitch"], tr["yaw"], wind_err)])
     series = {"t": t, **{f"err_{k}": v for k, v in err.items()}, "wind_err_body": body_err.reshape(-1, 3),
               **{k: est[k] for k in ("kcl0", "kclalpha", "gamma", "kcl0_std", "kclalpha_std", "gamma_std")}}
-    return Evaluation(skip_s, rmse, baselines, coefficients, int(keep.sum()), series, coverage, beta_valid,
-                      pitot_fault, wind_valid, alpha_valid, airspeed_valid, wind_d_valid, stall)
+    return Evaluation(skip_s, rmse, baselines, coefficients, int(keep.sum()), series, coverage, flagged["beta_valid"],
+                      pitot_fault, flagged["wind_valid"], flagged["alpha_valid"], flagged["airspeed_valid"],
+                      flagged["wind_d_valid"], stall)
 
 
 def fault_visible(t: np.ndarray, pitot: np.ndarray, true_pitot: np.ndarray) -> np.ndarray:
