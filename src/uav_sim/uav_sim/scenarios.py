@@ -39,17 +39,17 @@ they separate the pitch-rate lift from the elevator lift and the angle of attack
 (Until 2026-12-20 the airspeeds were these X8 m/s whatever the airframe: the Aerosonde,
 trimmed at 25 m/s, was flown at 12-18 m/s and hit the ground in the first circles.)
 
-``survey``: a mapping flight (lawnmower pattern), the mission small fixed-wing UAVs fly most:
-level at 100 m, straight legs of 60 s alternately north and south (course 0 and 180
-deg), joined by 180-deg turns of 30 s at 6 deg/s, right and left in turn (the step-over to
-the next line); no circles before the first leg, which starts at 20 s. 600 s in all, crabbed
-start. Straight flight on two opposite courses: the pitot scale is observable from the
-reversals, the crosswind only in the turns.
-
 480 s in all. It starts crabbed into the crosswind (``crab_start``): no start transient.
 ``paper`` and ``straight`` keep their historical start, nose on the course: the published
 results include the transient that follows (and lean on its early excitation: with a
 crabbed start the paper scenario's MHE alpha_aero over 5 seeds was 0.49 instead of 0.39 deg).
+
+``survey``: a mapping flight (lawnmower pattern), the mission small fixed-wing UAVs fly most:
+level at 100 m, straight legs of 60 s alternately north and south (course 0 and 180
+deg), joined by 180-deg turns of 30 s at 6 deg/s, right and left in turn (the step-over to
+the next line); no circles before the first leg, which starts at 20 s. 600 s in all, crabbed
+start (``crab_start``). Across the wind the crab is the same on both legs, so the legs do not
+tell the pitot scale from the crosswind; only the turns do (README "What to expect").
 
 Each phase says from when its commands count as steady (for the closed-loop checks):
 ``settle`` seconds after the altitude reference has reached its target.
