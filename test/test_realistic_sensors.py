@@ -248,3 +248,21 @@ def test_a_survey_across_the_wind_keeps_the_rule_and_raises_no_false_fault(tmp_p
             assert m[flag]["share_valid"] <= 0.05 and cover[output] >= 0.9, (output, rmse[output], base[output])
     assert m["pitot_fault"]["false_alarms"] == 0
     assert rmse["airspeed_mps"] <= 0.2 * base["airspeed_mps"]
+
+
+@pytest.mark.parametrize("seed, wind_speed, wind_from, w6", [(7, "9", "270", "9"), (9, "10", "30", "8")])
+def test_a_survey_in_strong_wind_raises_no_false_fault(tmp_path, seed, wind_speed, wind_from, w6):
+    """The two strong-wind survey flights (docs/realistic-sensors-notes.md, "A survey mission"):
+    there the lift slope is learnt 2-3x too high in turbulence, so the check's alpha error (the
+    steady crosswind's projected into body z in a turn on seed 7; the AHRS pitch error on seed
+    9) moved its statistic to -0.19 and -0.165, and a healthy pitot was declared faulty (281 and
+    233 ticks) until the threshold took in what an alpha error makes with that line
+    (pitot_fault_alpha_error, real). No false fault, and the airspeed still better than the raw
+    pitot's (measured: 0.998 and 0.462 m/s against 2.12 and 2.24)."""
+    flight = tmp_path / "flight.csv"
+    r = airdata("simulate", "--scenario", "survey", "--sensors", "realistic", "--seed", str(seed),
+                "--wind-speed", wind_speed, "--wind-from", wind_from, "--w6", w6, "--out", str(flight))
+    assert r.returncode == 0, r.stderr
+    m = _estimate_metrics(tmp_path, flight, "real")
+    assert m["pitot_fault"]["false_alarms"] == 0
+    assert m["rmse"]["airspeed_mps"] < m["baselines"]["airspeed_mps"]

@@ -66,6 +66,26 @@ The threshold is set by what e does in healthy flight: an alpha error of 0.5 deg
 K C_L by about 15 % at cruise and Va_lift by 8 %; on realistic-sensor flights (seeds 1-4)
 the statistic stayed within 0.12 of zero, hence 0.15.
 
+An alpha error of its own (``pitot_fault_alpha_error``; 2026-12-25, in ``real``): that 8 % is
+at the paper flights' lift line. Va_lift moves by 0.5 K C_Lalpha / K C_L per rad of alpha
+error, and where the line is steep against the lift it carries (a flying wing at cruise, a
+low K C_L; a slope learnt too high in turbulence) the same alpha error is a larger e. The
+alpha is the steady-wind one, from the AHRS attitude and the steady wind: a slow pitch error
+of the AHRS (realistic sensors: 0.5 deg, Gauss-Markov over 30 s) or, in a bank, a steady
+crosswind error projected into body z moves it for tens of seconds, longer than the smoothing
+and too fast for the long-term mean. So the threshold is at least that sensitivity (at the
+checked samples' K C_L smoothed over ``pitot_fault_tau``, times the slow-flight scale) times
+``pitot_fault_alpha_error``. The survey scenario's strong-wind flights showed it: seed 7
+(9 m/s across the legs; K C_Lalpha 1.17 against 0.5) raised e to -0.19 in a turn, where the
+sensitivity was 24 per rad; seed 9 (10 m/s, W6 8) to -0.165 on a leg, and flown again without
+the AHRS pitch and roll errors (same seed, same turbulence) it raised none (seed 7 still did:
+there it is the crosswind error in the turn). With 0.5 deg (the AHRS error's standard
+deviation) seed 9's floor was 0.143 there and the fault stayed; ``real`` takes 0.75 deg (0.013
+rad), 1.5 of those standard deviations. On the paper scenario's flights the sensitivity is
+9-12 per rad, the floor 0.09-0.18 at 0.75 deg (5th-95th percentile), mostly below the fixed
+0.15: their drifts and blocked pitots are found on the same ticks as before, as on 12 flights
+never chosen on (config/real.yaml); one survey drift in 9 m/s is found later (19.4 -> 24.8 s).
+
 Where the lift line itself is suspect, the check is too: while the estimator's steady wind is
 farther from the circle fit than the fit's own error (air_data.py's cross-check; in 8-12 m/s
 of wind the MHE's is 1.7-3.7 m/s off when the monitor arms), the lift coefficients were learnt
@@ -333,6 +353,8 @@ class PitotMonitor:
         self._n_mean = 0  # healthy checked samples in it
         self._va_bar = math.nan  # m/s, V_a-bar (eq. 22) of the newest checked sample
         self._va_usual = 0.0  # m/s, the mean V_a-bar of the healthy checked samples
+        self._cl_smooth = math.nan  # K*C_L of the checked samples, smoothed over pitot_fault_tau
+        self._kclalpha = 0.0  # K*C_Lalpha of the newest checked sample
         self._fz: collections.deque = collections.deque(maxlen=max(1, int(round(settings.rate))))
         self._spread2 = 0.0  # mean square of the statistic while healthy (over pitot_bias_tau)
         # ... as it was SPREAD_DELAY s ago: what sets the threshold (a fault's own growth must not)
@@ -359,12 +381,22 @@ class PitotMonitor:
     @property
     def threshold(self) -> float:
         """pitot_fault_threshold, or pitot_fault_sigmas times the statistic's RMS in healthy
-        flight where that is larger; while ``lift_suspect`` the first is cross_check_fault_factor
+        flight, or ``alpha_error_floor``, whichever is largest; while ``lift_suspect`` the first is cross_check_fault_factor
         times larger, and relaxes back over pitot_bias_tau after it (the second is the check's
         measured noise and stays)."""
         factor = self.s.cross_check_fault_factor if self.lift_suspect else self._suspect_factor
         spread = self.s.pitot_fault_sigmas * math.sqrt(self._spread2_past[0])
-        return max(self.s.pitot_fault_threshold * factor, spread)
+        return max(self.s.pitot_fault_threshold * factor, spread, self.alpha_error_floor)
+
+    @property
+    def alpha_error_floor(self) -> float:
+        """What an alpha error of pitot_fault_alpha_error (rad) makes of the statistic with the
+        lift line checked against: 0.5 K*C_Lalpha / K*C_L (per rad; K*C_L at the smoothed
+        operating point of the checked samples) times it, times the slow-flight scale (module
+        docstring, "An alpha error of its own"); 0 while off or before the first check."""
+        if not (self.s.pitot_fault_alpha_error > 0.0 and math.isfinite(self._cl_smooth)):
+            return 0.0
+        return 0.5 * self._kclalpha / self._cl_smooth * self.s.pitot_fault_alpha_error * self.slow_flight_scale
 
     def _relax_suspect_factor(self) -> None:
         """One tick of the suspect factor: cross_check_fault_factor while ``lift_suspect``,
@@ -385,6 +417,9 @@ class PitotMonitor:
         cl = k0 + ka * last.alpha_wind
         if not (ka > 0.0 and ka_std < 0.25 * ka and cl > 1e-3 and -fz > MIN_LOAD):
             return math.nan
+        a = self.s.dt / max(self.s.pitot_fault_tau, self.s.dt)  # the operating point, smoothed as e is
+        self._cl_smooth = cl if not math.isfinite(self._cl_smooth) else self._cl_smooth + a * (cl - self._cl_smooth)
+        self._kclalpha = ka
         va_pitot = gamma * sample.pitot / max(math.cos(last.alpha_wind) * math.cos(last.beta), 0.5)
         va_lift = math.sqrt(-fz / cl)
         # eq. 22's V_a-bar: GNSS less the steady wind, the airspeed without the gust or the pitot

@@ -259,6 +259,12 @@ class Settings:
     # 5.0 and 5.8 s on two never chosen on; the power 1: up to 25 s; 0.35: seed 301's fault back),
     # -0.2..+0.3 s on the paper scenario (seeds 20-29).
     pitot_fault_airspeed_power: float = 0.5
+    # The lift check's alpha is only as good as the attitude (pitot_monitor.py, "An alpha error
+    # of its own"): the threshold is at least the Va_lift error an alpha error of this many rad
+    # makes with the lift line checked against, 0.5 K*C_Lalpha / K*C_L pitot_fault_alpha_error
+    # (times the slow-flight scale). 0: off. real: 0.013 (0.75 deg, 1.5 times the AHRS pitch
+    # error of its attitude_std).
+    pitot_fault_alpha_error: float = 0.0
     pitot_clear_time: float = 10.0
     # Frozen reading (pitot_monitor.FrozenCheck: a blocked pitot passes the lift check): over the
     # last pitot_frozen_window s, the reading's slow standard deviation (1-s means, its white noise
@@ -412,6 +418,8 @@ class Settings:
                 and self.pitot_fault_airspeed_power >= 0.0 and self.pitot_innovation_sigmas >= 0.0):
             raise SettingsError("'pitot_fault_time', 'pitot_monitor_start', 'pitot_fault_sigmas', "
                                 "'pitot_fault_airspeed_power' and 'pitot_innovation_sigmas' (0: off) must be non-negative")
+        if not 0.0 <= self.pitot_fault_alpha_error <= 0.2:
+            raise SettingsError("'pitot_fault_alpha_error' must be in [0, 0.2] rad (0: off)")
         if not (self.pitot_frozen_ratio >= 0.0 and self.pitot_frozen_time >= 0.0 and self.pitot_frozen_min_misfit >= 0.0):
             raise SettingsError("'pitot_frozen_ratio' (0: off), 'pitot_frozen_time' and 'pitot_frozen_min_misfit' (0: off) "
                                 "must be non-negative")

@@ -170,6 +170,26 @@ def test_slower_than_usual_the_statistic_is_scaled_down_never_up():
     assert fast[k] == pytest.approx(fly(0.0, 30.0, 0.8)[0][k], rel=1e-12) and fast[k] < -0.02
 
 
+def test_the_threshold_is_at_least_what_an_alpha_error_makes_with_the_lift_line():
+    """pitot_fault_alpha_error: the threshold is at least 0.5 K*C_Lalpha / K*C_L times the
+    alpha error (the Va_lift error it makes: Va_lift = sqrt(-f_z / K*C_L)), here 0.5 * 0.549 /
+    (0.0118 + 0.549 * 0.03) * 0.03 = 0.291, exactly, in steady level flight; a pitot 20 % low
+    is then no fault, one 40 % low is. With the setting at 0 (off, the default) the threshold
+    stays 0.15 and the 20 % is a fault."""
+    floor = 0.5 * KA / (K0 + KA * ALPHA) * 0.03
+    for err, threshold, faulty in ((0.03, floor, False), (0.0, 0.15, True)):
+        m = PitotMonitor(load_settings("default", pitot_monitor_start=0.0, pitot_fault_alpha_error=err))
+        assert not _run(m, [1.0] * 1200).any()
+        assert m.threshold == pytest.approx(threshold, rel=1e-9) and m.alpha_error_floor == pytest.approx(
+            floor if err else 0.0, rel=1e-9)
+        assert _run(m, [0.8] * 100, t0=120.0)[-1] == faulty
+    m = PitotMonitor(load_settings("default", pitot_monitor_start=0.0, pitot_fault_alpha_error=0.03))
+    _run(m, [1.0] * 1200)
+    assert _run(m, [0.6] * 100, t0=120.0)[-1]
+    with pytest.raises(SettingsError, match="pitot_fault_alpha_error"):
+        load_settings("default", pitot_fault_alpha_error=-0.01)
+
+
 def test_missing_reading_is_a_fault_at_once_and_the_monitor_waits_to_arm():
     s = load_settings("default")  # arms 120 s after the first valid estimate
     m = PitotMonitor(s)

@@ -276,3 +276,14 @@ cross_check_pull_tau: 10.0
 # 10.0 s on training, seed 93's suspicion kept (0 false ticks), and on 10 flights never
 # used (6 healthy with W6 = the wind at 10-12 m/s, 4 drifts) 11.6 -> 8.7 s with no false fault.
 cross_check_suspect_factor: 1.5
+# The lift check's threshold at least what an alpha error of 0.013 rad (0.75 deg) makes of its
+# statistic with the learnt lift line, 0.5 K*C_Lalpha / K*C_L per rad (settings.py,
+# pitot_monitor.py "An alpha error of its own"; 2026-12-25). The check's alpha is the AHRS
+# attitude's (realistic sensors: a pitch error of 0.5 deg over 30 s, attitude_std above) with
+# the steady wind; 0.5 deg itself left one of the two survey false faults (seed 9: the statistic
+# -0.165 against a floor of 0.143). On the 39 flights of 2026-12-25 (the paper scenario's 5
+# accuracy, 6 fault and 10 fault-free flights, 4 sysid drifts, 8 X8 survey flights, 2 of them
+# again without the AHRS errors, and 4 survey drifts) and 12 never chosen on (seeds 460-471, random winds and missions, 6 drifts): the two
+# survey false faults (281 and 233 ticks) gone, every other number the same but one survey
+# drift in 9 m/s found later (seed 7: 19.4 -> 24.8 s, airspeed 2.43 -> 2.74 m/s during it).
+pitot_fault_alpha_error: 0.013
