@@ -560,7 +560,8 @@ class EstimatorNode(Node):
         s.level = DiagnosticStatus.ERROR if m.fault else DiagnosticStatus.OK
         s.message = m.status
         s.values = [KeyValue(key="consistency", value=f"{m.statistic:.3f}"),
-                    KeyValue(key="threshold", value=f"{m.threshold:.3f}"),  # grows with the check's own spread and its alpha-error floor
+                    # grows with the check's own spread and its alpha-error floor
+                    KeyValue(key="threshold", value=f"{m.threshold:.3f}"),
                     KeyValue(key="detections", value=str(m.detections)),
                     KeyValue(key="frozen_ratio", value=f"{m.frozen_ratio:.3f}"),  # pitot_frozen_ratio's
                     KeyValue(key="slow_flight_scale", value=f"{m.slow_flight_scale:.2f}"),  # pitot_fault_airspeed_power

@@ -353,7 +353,8 @@ class PitotMonitor:
         self._n_mean = 0  # healthy checked samples in it
         self._va_bar = math.nan  # m/s, V_a-bar (eq. 22) of the newest checked sample
         self._va_usual = 0.0  # m/s, the mean V_a-bar of the healthy checked samples
-        self._cl_smooth = math.nan  # K*C_L of the checked samples, smoothed over pitot_fault_tau
+        self._cl = math.nan  # K*C_L of the newest checked sample (the line at its alpha_wind)
+        self._cl_smooth = math.nan  # ... smoothed over pitot_fault_tau, as e is
         self._kclalpha = 0.0  # K*C_Lalpha of the newest checked sample
         self._fz: collections.deque = collections.deque(maxlen=max(1, int(round(settings.rate))))
         self._spread2 = 0.0  # mean square of the statistic while healthy (over pitot_bias_tau)
@@ -381,9 +382,9 @@ class PitotMonitor:
     @property
     def threshold(self) -> float:
         """pitot_fault_threshold, or pitot_fault_sigmas times the statistic's RMS in healthy
-        flight, or ``alpha_error_floor``, whichever is largest; while ``lift_suspect`` the first is cross_check_fault_factor
-        times larger, and relaxes back over pitot_bias_tau after it (the second is the check's
-        measured noise and stays)."""
+        flight, or ``alpha_error_floor``, whichever is largest; while ``lift_suspect`` the first
+        is cross_check_fault_factor times larger, and relaxes back over pitot_bias_tau after it
+        (the second is the check's measured noise and stays)."""
         factor = self.s.cross_check_fault_factor if self.lift_suspect else self._suspect_factor
         spread = self.s.pitot_fault_sigmas * math.sqrt(self._spread2_past[0])
         return max(self.s.pitot_fault_threshold * factor, spread, self.alpha_error_floor)
@@ -417,9 +418,7 @@ class PitotMonitor:
         cl = k0 + ka * last.alpha_wind
         if not (ka > 0.0 and ka_std < 0.25 * ka and cl > 1e-3 and -fz > MIN_LOAD):
             return math.nan
-        a = self.s.dt / max(self.s.pitot_fault_tau, self.s.dt)  # the operating point, smoothed as e is
-        self._cl_smooth = cl if not math.isfinite(self._cl_smooth) else self._cl_smooth + a * (cl - self._cl_smooth)
-        self._kclalpha = ka
+        self._cl, self._kclalpha = cl, ka  # the operating point, for alpha_error_floor
         va_pitot = gamma * sample.pitot / max(math.cos(last.alpha_wind) * math.cos(last.beta), 0.5)
         va_lift = math.sqrt(-fz / cl)
         # eq. 22's V_a-bar: GNSS less the steady wind, the airspeed without the gust or the pitot
@@ -510,6 +509,9 @@ class PitotMonitor:
             return self._lift.on
         a = dt / max(s.pitot_fault_tau, dt)
         self._smooth = e if not math.isfinite(self._smooth) else self._smooth + a * (e - self._smooth)
+        # the operating point of alpha_error_floor, smoothed alike
+        self._cl_smooth = (self._cl if not math.isfinite(self._cl_smooth)
+                           else self._cl_smooth + a * (self._cl - self._cl_smooth))
         if not self.fault:  # the long-term mean: a running mean first, then first order (docstring)
             self._n_mean += 1
             self._mean += (e - self._mean) * max(1.0 / self._n_mean, dt / max(s.pitot_bias_tau, dt))

@@ -283,7 +283,8 @@ cross_check_suspect_factor: 1.5
 # the steady wind; 0.5 deg itself left one of the two survey false faults (seed 9: the statistic
 # -0.165 against a floor of 0.143). On the 39 flights of 2026-12-25 (the paper scenario's 5
 # accuracy, 6 fault and 10 fault-free flights, 4 sysid drifts, 8 X8 survey flights, 2 of them
-# again without the AHRS errors, and 4 survey drifts) and 12 never chosen on (seeds 460-471, random winds and missions, 6 drifts): the two
-# survey false faults (281 and 233 ticks) gone, every other number the same but one survey
-# drift in 9 m/s found later (seed 7: 19.4 -> 24.8 s, airspeed 2.43 -> 2.74 m/s during it).
+# again without the AHRS errors, and 4 survey drifts) and 12 never chosen on (seeds 460-471,
+# random winds and missions, 6 drifts): the two survey false faults (281 and 233 ticks) gone,
+# every other number the same but one survey drift in 9 m/s found later (seed 7: 19.4 -> 24.8
+# s, airspeed 2.43 -> 2.74 m/s during it).
 pitot_fault_alpha_error: 0.013
