@@ -258,7 +258,10 @@ def test_a_survey_in_strong_wind_raises_no_false_fault(tmp_path, seed, wind_spee
     9) moved its statistic to -0.19 and -0.165, and a healthy pitot was declared faulty (281 and
     233 ticks) until the threshold took in what an alpha error makes with that line
     (pitot_fault_alpha_error, real). No false fault, and the airspeed still better than the raw
-    pitot's (measured: 0.998 and 0.462 m/s against 2.12 and 2.24)."""
+    pitot's (measured: 0.998 and 0.462 m/s against 2.12 and 2.24). The slope's published
+    standard deviation says it is not known there: its 2-sigma band holds the lift line the
+    flight shows on 90 % of the ticks or more (measured 1.00 and 1.00, K*C_Lalpha 185 and 118 %
+    off RMS; 0.00 and 0.02 before kclalpha_std_excitation, slope_excitation.py)."""
     flight = tmp_path / "flight.csv"
     r = airdata("simulate", "--scenario", "survey", "--sensors", "realistic", "--seed", str(seed),
                 "--wind-speed", wind_speed, "--wind-from", wind_from, "--w6", w6, "--out", str(flight))
@@ -266,3 +269,4 @@ def test_a_survey_in_strong_wind_raises_no_false_fault(tmp_path, seed, wind_spee
     m = _estimate_metrics(tmp_path, flight, "real")
     assert m["pitot_fault"]["false_alarms"] == 0
     assert m["rmse"]["airspeed_mps"] < m["baselines"]["airspeed_mps"]
+    assert m["coverage_2sigma"]["kclalpha"] >= 0.9

@@ -81,7 +81,9 @@ with a standard deviation, a validity flag and the stall margin.
      ``AeroCoefficients``): the estimator's covariance with their per-flight errors
      (``with_lift_line_floor``): K C_L0's standard deviation at least K C_Lalpha times
      alpha_aero's (``Settings.kcl0_std_from_alpha``), ``Settings.kclalpha_std_floor``
-     (relative) on K C_Lalpha;
+     (relative) on K C_Lalpha and, where alpha has varied over the flight by no more than its
+     own stated error, the slope's width from that (``Settings.kclalpha_std_excitation``,
+     slope_excitation.py);
    - the lasting gust (``Settings.gust_mean_tau``, gust_mean.py): airspeed, alpha_aero and
      alpha_wind each take in quadrature the mean over that time of their difference from the
      same output with the gust set to zero; the total wind takes the airspeed's along body x
@@ -146,6 +148,7 @@ from .pitot_monitor import PitotMonitor
 from .samples import (COLUMNS, Estimate, Sample, input_vector, measurement_vector, model_sample, rotation_nb,
                       with_imu_pitch_offset, wrap_angle)
 from .settings import Settings
+from .slope_excitation import AlphaExcitation, slope_std
 from .turbulence_meter import MeasuredW6
 
 WIND_STD_COLUMNS = ("wind_n_std", "wind_e_std", "wind_d_std")  # the total wind's (NED, m/s)
@@ -221,23 +224,25 @@ def with_steady_wind_floor(e: Estimate, floor: float, gamma_floor: float = 0.0, 
     return dataclasses.replace(e, cov=cov)
 
 
-def with_lift_line_floor(e: Estimate, kcl0_std_min: float, slope_floor: float) -> Estimate:
+def with_lift_line_floor(e: Estimate, kcl0_std_min: float, slope_floor: float,
+                         slope_excitation_std: float = 0.0) -> Estimate:
     """``e`` with the lift line's per-flight error in its published covariance: K*C_L0's
     variance at least kcl0_std_min^2 (1/m; the estimator passes K*C_Lalpha times alpha_aero's
     standard deviation, ``Settings.kcl0_std_from_alpha``: at a given f_z and airspeed an alpha
     error d is a K*C_L0 error K*C_Lalpha d, eq. 1, so K*C_L0 is known no better than alpha_aero
     is; that standard deviation holds K*C_L0's own arrival variance, its floor, the lasting gust,
     the airspeed's error and K*C_Lalpha's along the line of constant lift), and (K*C_Lalpha
-    slope_floor)^2 added to K*C_Lalpha's (``Settings.kclalpha_std_floor``, relative). The estimate
-    and the rest of the covariance unchanged. (Until 2026-12-22 the arrival covariance alone: its
+    slope_floor)^2 + slope_excitation_std^2 added to K*C_Lalpha's (``Settings.kclalpha_std_floor``,
+    relative; slope_excitation.slope_std, 1/(m rad)). The estimate and the rest of the covariance
+    unchanged. (Until 2026-12-22 the arrival covariance alone: its
     2-sigma bands held the lift line fitted to the flight's f_z on 0-92 % (K*C_L0) and 2-33 %
     (K*C_Lalpha) of the ticks after 100 s on ten realistic training flights.)"""
     kcl0_var = kcl0_std_min ** 2 if math.isfinite(kcl0_std_min) else 0.0
-    if kcl0_var <= e.cov[NX + 3, NX + 3] and slope_floor <= 0.0:
+    if kcl0_var <= e.cov[NX + 3, NX + 3] and slope_floor <= 0.0 and slope_excitation_std <= 0.0:
         return e
     cov = np.array(e.cov, float)
     cov[NX + 3, NX + 3] = max(cov[NX + 3, NX + 3], kcl0_var)
-    cov[NX + 4, NX + 4] += (float(e.p[4]) * slope_floor) ** 2
+    cov[NX + 4, NX + 4] += (float(e.p[4]) * slope_floor) ** 2 + slope_excitation_std ** 2
     return dataclasses.replace(e, cov=cov)
 
 
@@ -446,6 +451,8 @@ class AirDataEstimator:
                            if settings.turbulence_w6 in ("measured", "capped") else None)
         # wind_d_valid's statistic (above_noise.py), of the published vertical wind and its std
         self.vertical = AboveNoise(settings.wind_d_valid_tau, settings.dt) if settings.wind_d_valid_tau > 0.0 else None
+        # alpha's excitation since the start, for K*C_Lalpha's published std (slope_excitation.py)
+        self.excitation = AlphaExcitation()
 
     @property
     def w6_measured(self) -> float | None:
@@ -480,6 +487,7 @@ class AirDataEstimator:
             self.gust_mean.reset()
         if self.vertical is not None:
             self.vertical.reset()
+        self.excitation.reset()
         self._yaw = self._yaw_low = self._yaw_high = math.nan
 
     def _diverged(self, e: Estimate, sample: Sample) -> str:
@@ -618,7 +626,11 @@ class AirDataEstimator:
         gamma_lasting = float(self.lasting[0]) / e.airspeed if e.airspeed > 0.0 else 0.0
         e = with_steady_wind_floor(e, floor, s.gamma_std_floor, gamma_lasting)
         kcl0_std_min = abs(float(e.p[4])) * sd["alpha_aero"] if s.kcl0_std_from_alpha else 0.0
-        e = with_lift_line_floor(e, kcl0_std_min, s.kclalpha_std_floor)
+        if e.valid:
+            self.excitation.update(e.alpha_wind, sd["alpha_wind"])
+        slope_sd = slope_std(float(e.p[3]), float(e.p[4]), self.excitation.mean, self.excitation.ratio,
+                             s.kclalpha_std_excitation, s.kclalpha_std_lift_angle)
+        e = with_lift_line_floor(e, kcl0_std_min, s.kclalpha_std_floor, slope_sd)
         alpha_s, alpha_s_std = stall_alpha_estimate(e.alpha_aero, sd["alpha_aero"], e.alpha_wind, sd["alpha_wind"])
         margin = alpha_s - s.stall_alpha
         if self.vertical is not None and e.valid and not fault:

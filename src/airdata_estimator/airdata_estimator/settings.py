@@ -154,6 +154,15 @@ class Settings:
     # variance as published (the estimate CSV's kclalpha_std, AeroCoefficients) as
     # (K*C_Lalpha kclalpha_std_floor)^2; the estimate and the outputs unchanged. 0: off.
     kclalpha_std_floor: float = 0.0
+    # K*C_Lalpha's standard deviation from alpha's excitation (slope_excitation.py): where alpha
+    # has varied over the flight by no more than its own stated error, the slope is not known.
+    # Added to its variance as published: (S min(1, k r))^2, k this setting, r the rms of
+    # alpha_wind's standard deviation over alpha_wind's standard deviation since the start, S
+    # the larger of |K*C_Lalpha| and the slope of a line through the flight's operating point
+    # with zero lift kclalpha_std_lift_angle (rad) below it. The estimate and the outputs
+    # unchanged. 0: off.
+    kclalpha_std_excitation: float = 0.0
+    kclalpha_std_lift_angle: float = 0.05
     # Lasting gust (gust_mean.py), s: each output's standard deviation takes in quadrature the
     # mean over this time of what it owes to the estimated gust (the output minus the same with
     # the steady wind alone): a lasting gust, which the turbulence model does not have, is what
@@ -360,6 +369,10 @@ class Settings:
             raise SettingsError("'gamma_std_floor' must be in [0, 0.5)")
         if not 0.0 <= self.kclalpha_std_floor < 1.0:
             raise SettingsError("'kclalpha_std_floor' must be in [0, 1)")
+        if not 0.0 <= self.kclalpha_std_excitation <= 10.0:
+            raise SettingsError("'kclalpha_std_excitation' must be in [0, 10]")
+        if not 0.0 < self.kclalpha_std_lift_angle <= 0.5:
+            raise SettingsError("'kclalpha_std_lift_angle' must be in (0, 0.5] rad")
         if not 0.0 <= self.alpha_aero_std_floor < 0.2:
             raise SettingsError("'alpha_aero_std_floor' must be in [0, 0.2) rad")
         if not (0.0 <= self.cross_check_span <= 3600.0 and self.cross_check_fit_error >= 0.0):

@@ -11,6 +11,7 @@ from airdata_estimator import pitot_monitor
 from airdata_estimator.pitot_monitor import Hold, PitotMonitor, body_z_acceleration, kinematic_misfit
 from airdata_estimator.samples import Estimate, Sample, SolverInfo, predicted_pitot, rotation_nb, slow_std
 from airdata_estimator.settings import SettingsError, load_settings
+from airdata_estimator.slope_excitation import AlphaExcitation, slope_std
 
 K0, KA, GAMMA, ALPHA = 0.0118, 0.549, 1.1, 0.03
 OK = SolverInfo("test", True, "ok", 1, 0.0, 0.0)
@@ -614,6 +615,34 @@ def test_the_lift_line_floors_widen_the_lift_coefficients_as_published_and_nothi
     assert load_settings("default").kclalpha_std_floor == 0.0 and not load_settings("paper").kcl0_std_from_alpha
     with pytest.raises(SettingsError, match="kclalpha_std_floor"):
         load_settings("default", kclalpha_std_floor=-0.1)
+
+
+def test_the_estimator_widens_only_k_clalphas_published_std():
+    """AirDataEstimator with kclalpha_std_excitation: K*C_Lalpha's published variance is the
+    plain one plus slope_std^2 of the estimator's own alpha_wind record; every estimate and every
+    other output unchanged. The presets: real 0.4 and 0.05 rad, default off; bad values named."""
+    plain_est = AirDataEstimator("mhe", load_settings("default"))
+    wide_est = AirDataEstimator("mhe", load_settings("default", kclalpha_std_excitation=0.4))
+    ex = AlphaExcitation()
+    for k in range(30):
+        plain, wide = plain_est.step(_sample(0.1 * k)), wide_est.step(_sample(0.1 * k))
+        if plain.estimate.valid:
+            ex.update(plain.estimate.alpha_wind, plain.alpha_wind_std)
+    a, b = plain.estimate, wide.estimate
+    np.testing.assert_array_equal(b.p, a.p)
+    assert (b.airspeed, b.alpha_aero, b.alpha_wind, wide.alpha_aero_std, wide.stall_margin_std) == (
+        a.airspeed, a.alpha_aero, a.alpha_wind, plain.alpha_aero_std, plain.stall_margin_std)
+    extra = slope_std(float(a.p[3]), float(a.p[4]), ex.mean, ex.ratio, 0.4, 0.05)
+    assert extra > 0.0
+    assert b.p_std[4] ** 2 - a.p_std[4] ** 2 == pytest.approx(extra ** 2, rel=1e-9)
+    np.testing.assert_array_equal(b.p_std[:4], a.p_std[:4])
+    real = load_settings("real")
+    assert (real.kclalpha_std_excitation, real.kclalpha_std_lift_angle) == (0.4, 0.05)
+    assert load_settings("default").kclalpha_std_excitation == 0.0
+    with pytest.raises(SettingsError, match="kclalpha_std_excitation"):
+        load_settings("default", kclalpha_std_excitation=-0.1)
+    with pytest.raises(SettingsError, match="kclalpha_std_lift_angle"):
+        load_settings("default", kclalpha_std_lift_angle=0.0)
 
 
 def test_the_unobserved_lateral_gust_bounds_beta_from_below():

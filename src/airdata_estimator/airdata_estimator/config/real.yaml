@@ -207,6 +207,17 @@ alpha_aero_std_floor: 0.0075
 # 1.00, lowest flight 0.02 .. 0.92 (0.15), 0.98. 2026-12-22.
 kcl0_std_from_alpha: true
 kclalpha_std_floor: 0.15
+# K*C_Lalpha's width from alpha's excitation (slope_excitation.py): the floor above holds the
+# paper mission's 9-25 %, but where the flight hardly varies alpha (surveys, one course) or
+# turbulence swamps it the slope is 40-250 % off and was covered on 17 of 39 training flights
+# (2026-12-25: seeds 10-19, 3-7, 240-251, 460-471 and eight survey flights; paper, survey,
+# sysid, straight; 0-12 m/s). Chosen there and on 19 more (seeds 472-487 and three
+# Aerosonde flights), k and the lift angle over 0.3-0.5 and 0.05-0.07 rad (flights of the
+# 58 covered >= 0.9 / median published std relative to the truth's slope): 0.3, 0.05: 49 /
+# 0.58 and 0.41; 0.4, 0.05: 53 / 0.76 and 0.54; 0.5, 0.05: 55 / 0.95 and 0.67; with 0.07 rad
+# fewer covered for the same width. 0.4 and 0.05 rad (2.9 deg).
+kclalpha_std_excitation: 0.4
+kclalpha_std_lift_angle: 0.05
 # The lasting gust (settings.py, gust_mean.py), s: 60, the pitot monitor's long-term time
 # scale (pitot_bias_tau), not chosen on flights. Why (2026-12-18): in W6 = 10-12 m/s the
 # strong-wind start teaches a wrong gamma and lift line (K*C_Lalpha at half or twice its
