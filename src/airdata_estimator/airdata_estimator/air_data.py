@@ -109,7 +109,12 @@ is valid and the total wind's largest horizontal standard deviation (``horizonta
 most ``Settings.wind_valid_std`` (0.5 m/s). The same unseen lateral gust (at least sigma_v
 along body y; sigma_v = 0.138 W6 at 100 m) keeps it down in turbulence above about W6 = 3.5
 m/s: there the gust part of the total wind is not known to 0.5 m/s, and along the wings not
-better than doing nothing. The steady wind is not flagged by it. ``alpha_valid``: the estimate is valid and alpha_aero's
+better than doing nothing. And (``Settings.wind_valid_tau``, 60 s; since 2026-12-25) the
+horizontal wind beats "no wind" by the estimate's own statistics, as ``wind_d_valid`` below:
+its magnitude's mean square over 60 s above twice the mean trace of its horizontal covariance,
+not before 60 s of valid ticks. In still air the estimate is noise around zero and lost to "no
+wind" with the flag up (seeds 467 and 487, 0.1 m/s of wind: 0.11-0.22 m/s RMSE per axis
+against 0.04-0.09). The steady wind is not flagged by it. ``alpha_valid``: the estimate is valid and alpha_aero's
 standard deviation is at most ``Settings.alpha_valid_std`` (2 deg). ``airspeed_valid``: the
 estimate is valid and the airspeed's standard deviation is at most
 ``Settings.airspeed_valid_std`` (1.5 m/s): with 3b, not before the heading has swept.
@@ -451,6 +456,8 @@ class AirDataEstimator:
                            if settings.turbulence_w6 in ("measured", "capped") else None)
         # wind_d_valid's statistic (above_noise.py), of the published vertical wind and its std
         self.vertical = AboveNoise(settings.wind_d_valid_tau, settings.dt) if settings.wind_d_valid_tau > 0.0 else None
+        # wind_valid's statistic of the published horizontal wind and its std (wind_valid_tau)
+        self.horizontal = AboveNoise(settings.wind_valid_tau, settings.dt) if settings.wind_valid_tau > 0.0 else None
         # alpha's excitation since the start, for K*C_Lalpha's published std (slope_excitation.py)
         self.excitation = AlphaExcitation()
 
@@ -485,8 +492,9 @@ class AirDataEstimator:
         self.last_pull_t = -math.inf
         if self.gust_mean is not None:
             self.gust_mean.reset()
-        if self.vertical is not None:
-            self.vertical.reset()
+        for above in (self.vertical, self.horizontal):
+            if above is not None:
+                above.reset()
         self.excitation.reset()
         self._yaw = self._yaw_low = self._yaw_high = math.nan
 
@@ -635,13 +643,18 @@ class AirDataEstimator:
         margin = alpha_s - s.stall_alpha
         if self.vertical is not None and e.valid and not fault:
             self.vertical.update(float(e.wind[2]), math.sqrt(max(float(sd["wind_cov"][2, 2]), 0.0)))
+        if self.horizontal is not None and e.valid:
+            cov_h = sd["wind_cov"]
+            self.horizontal.update(float(np.hypot(e.wind[0], e.wind[1])),
+                                   math.sqrt(max(float(cov_h[0, 0] + cov_h[1, 1]), 0.0)))
         return AirData(
             estimate=e, airspeed_std=sd["airspeed"], alpha_aero_std=sd["alpha_aero"], alpha_wind_std=sd["alpha_wind"],
             beta_std=sd["beta"], wind_cov=sd["wind_cov"], pitot_fault=fault, pitot_status=self.monitor.status,
             beta_valid=bool(e.valid and sd["beta"] <= s.beta_valid_std),
             stall_margin=margin, stall_margin_std=alpha_s_std,
             stall_warning=bool(e.valid and margin + 2.0 * alpha_s_std > 0.0),
-            wind_valid=bool(e.valid and horizontal_std(sd["wind_cov"]) <= s.wind_valid_std),
+            wind_valid=bool(e.valid and horizontal_std(sd["wind_cov"]) <= s.wind_valid_std
+                            and (self.horizontal is None or self.horizontal.up)),
             alpha_valid=bool(e.valid and sd["alpha_aero"] <= s.alpha_valid_std),
             airspeed_valid=bool(e.valid and sd["airspeed"] <= s.airspeed_valid_std),
             wind_d_valid=bool(e.valid and not fault and (self.vertical is None or self.vertical.up)))

@@ -232,6 +232,12 @@ class Settings:
     # any direction) exceeds this: mostly the lateral gust no sensor sees (air_data.py). 0.5 m/s
     # is the accuracy the realistic-sensors issue asks of the horizontal wind.
     wind_valid_std: float = 0.5
+    # s: wind_valid also needs the horizontal total wind to beat "no wind" by its own statistics
+    # (ours, 2026-12-25; above_noise.py, as wind_d_valid): |wind_h|'s mean square over this time
+    # above twice its mean variance (the trace of its horizontal covariance), not before this
+    # much valid flight since the start or a reset. In still air the estimate is noise around
+    # zero and loses to "no wind" while its standard deviation is small. 0: that test off.
+    wind_valid_tau: float = 60.0
     # m/s: airspeed_valid falls when the airspeed's standard deviation exceeds this (ours,
     # 2026-12-19): mostly where one course leaves gamma unknown (gamma_observable_heading).
     # 1.5 m/s is what the realistic-sensors issue asks of the airspeed during a pitot fault.
@@ -399,6 +405,8 @@ class Settings:
                      "pitot_clear_time", "pitot_frozen_window", "pitot_frozen_min_motion"):
             if not getattr(self, name) > 0.0:
                 raise SettingsError(f"'{name}' must be positive")
+        if not self.wind_valid_tau >= 0.0:
+            raise SettingsError("'wind_valid_tau' must be non-negative (0: off)")
         if not self.wind_d_valid_tau >= 0.0:
             raise SettingsError("'wind_d_valid_tau' must be non-negative (0: off)")
         if not (self.divergence_threshold >= 0.0 and self.divergence_time > 0.0):

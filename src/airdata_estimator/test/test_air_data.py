@@ -699,9 +699,10 @@ def test_horizontal_std_is_the_largest_in_any_direction():
 def test_wind_valid_falls_where_the_lateral_gust_is_not_known_to_wind_valid_std(w6, valid):
     """wind_valid: a valid estimate whose total wind has a horizontal standard deviation within
     wind_valid_std (0.5 m/s). In W6 = 6 m/s turbulence the unseen lateral gust alone (sigma_v
-    0.83 m/s at 100 m) keeps it down; at W6 = 1 (0.14 m/s) it rises once the estimate is valid."""
+    0.83 m/s at 100 m) keeps it down; at W6 = 1 (0.14 m/s) it rises once the estimate is valid
+    (with the beats-no-wind test off: wind_valid_tau 0, the next test)."""
     from airdata_estimator.air_data import OUTPUT_COLUMNS, horizontal_std
-    s = load_settings("default", turbulence_w6=w6)
+    s = load_settings("default", turbulence_w6=w6, wind_valid_tau=0.0)
     assert s.wind_valid_std == 0.5
     air = AirDataEstimator("mhe", s)
     outs = [air.step(_sample(0.1 * k)) for k in range(40)]
@@ -710,6 +711,31 @@ def test_wind_valid_falls_where_the_lateral_gust_is_not_known_to_wind_valid_std(
         assert out.row()[OUTPUT_COLUMNS.index("wind_valid")] == float(out.wind_valid)
     assert not outs[0].estimate.valid and not outs[0].wind_valid
     assert outs[-1].estimate.valid and outs[-1].wind_valid == valid
+
+
+def test_wind_valid_needs_a_horizontal_wind_above_its_noise_a_minute_in(monkeypatch):
+    """wind_valid_tau (above_noise.py on |wind_h| and the trace of its horizontal covariance): in
+    still air at W6 = 1 the standard deviation is within 0.5 m/s, but the estimate is noise around
+    zero and loses to "no wind", so the flag stays down; with the test saying up it is the
+    standard deviation's criterion alone, and that test is off with wind_valid_tau 0. (The pitot
+    read at default's gamma of 1: at _sample's 1.1 the estimate takes the scale error for a
+    1.6 m/s tailwind, known to 0.14 m/s, and the flag rises as it should for such a wind.)"""
+    from airdata_estimator.air_data import horizontal_std
+    s = load_settings("default", turbulence_w6="1")
+    assert s.wind_valid_tau == 60.0 and load_settings("real").wind_valid_tau == 60.0
+    air = AirDataEstimator("mhe", s)
+    outs = [air.step(_sample(0.1 * k, pitot_factor=GAMMA)) for k in range(700)]
+    assert outs[-1].estimate.valid and horizontal_std(outs[-1].wind_cov) <= 0.5
+    assert not any(o.wind_valid for o in outs)
+    assert air.horizontal.ratio < 1.5
+    air = AirDataEstimator("mhe", s)
+    monkeypatch.setattr(type(air.horizontal), "up", property(lambda self: True))
+    outs = [air.step(_sample(0.1 * k, pitot_factor=GAMMA)) for k in range(40)]
+    assert [o.wind_valid for o in outs] == [o.estimate.valid and horizontal_std(o.wind_cov) <= 0.5 for o in outs]
+    assert outs[-1].wind_valid
+    assert AirDataEstimator("mhe", load_settings("default", wind_valid_tau=0.0)).horizontal is None
+    with pytest.raises(SettingsError, match="wind_valid_tau"):
+        load_settings("default", wind_valid_tau=-1.0)
 
 
 def test_wind_d_valid_needs_a_vertical_wind_above_its_noise_a_minute_in_and_a_healthy_pitot(monkeypatch):
