@@ -30,7 +30,7 @@ K*C_Lalpha's published variance takes in quadrature the square of
 k = ``kclalpha_std_excitation``, alpha-bar the flight's mean alpha_wind and a0 =
 ``kclalpha_std_lift_angle``: S is the larger of the estimated slope and the slope of a line
 through the flight's operating point with its zero lift a0 below it (a slope that has collapsed
-toward zero, the lift taken by K*C_L0, is then still given a width), and the term never
+toward zero, as on surveys in light air where alpha hardly varies, is then still given a width), and the term never
 exceeds S: beyond that the slope is simply not known. The estimate and the outputs are
 unchanged.
 """
