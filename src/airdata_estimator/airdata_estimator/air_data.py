@@ -112,7 +112,9 @@ m/s: there the gust part of the total wind is not known to 0.5 m/s, and along th
 better than doing nothing. And (``Settings.wind_valid_tau``, 60 s; since 2026-12-25) the
 horizontal wind beats "no wind" by the estimate's own statistics, as ``wind_d_valid`` below:
 its magnitude's mean square over 60 s above twice the mean trace of its horizontal covariance,
-not before 60 s of valid ticks. In still air the estimate is noise around zero and lost to "no
+both over the ticks whose standard deviation is within the bound (the start's wide covariance
+held the flag down for the first minutes of the real ALFA flight otherwise), not before 60 s of
+such ticks. In still air the estimate is noise around zero and lost to "no
 wind" with the flag up (seeds 467 and 487, 0.1 m/s of wind: 0.11-0.22 m/s RMSE per axis
 against 0.04-0.09). The steady wind is not flagged by it. ``alpha_valid``: the estimate is valid and alpha_aero's
 standard deviation is at most ``Settings.alpha_valid_std`` (2 deg). ``airspeed_valid``: the
@@ -643,7 +645,8 @@ class AirDataEstimator:
         margin = alpha_s - s.stall_alpha
         if self.vertical is not None and e.valid and not fault:
             self.vertical.update(float(e.wind[2]), math.sqrt(max(float(sd["wind_cov"][2, 2]), 0.0)))
-        if self.horizontal is not None and e.valid:
+        known = e.valid and horizontal_std(sd["wind_cov"]) <= s.wind_valid_std
+        if self.horizontal is not None and known:  # the start's wide covariance would hold it down for minutes
             cov_h = sd["wind_cov"]
             self.horizontal.update(float(np.hypot(e.wind[0], e.wind[1])),
                                    math.sqrt(max(float(cov_h[0, 0] + cov_h[1, 1]), 0.0)))
@@ -653,8 +656,7 @@ class AirDataEstimator:
             beta_valid=bool(e.valid and sd["beta"] <= s.beta_valid_std),
             stall_margin=margin, stall_margin_std=alpha_s_std,
             stall_warning=bool(e.valid and margin + 2.0 * alpha_s_std > 0.0),
-            wind_valid=bool(e.valid and horizontal_std(sd["wind_cov"]) <= s.wind_valid_std
-                            and (self.horizontal is None or self.horizontal.up)),
+            wind_valid=bool(known and (self.horizontal is None or self.horizontal.up)),
             alpha_valid=bool(e.valid and sd["alpha_aero"] <= s.alpha_valid_std),
             airspeed_valid=bool(e.valid and sd["airspeed"] <= s.airspeed_valid_std),
             wind_d_valid=bool(e.valid and not fault and (self.vertical is None or self.vertical.up)))

@@ -234,8 +234,9 @@ class Settings:
     wind_valid_std: float = 0.5
     # s: wind_valid also needs the horizontal total wind to beat "no wind" by its own statistics
     # (ours, 2026-12-25; above_noise.py, as wind_d_valid): |wind_h|'s mean square over this time
-    # above twice its mean variance (the trace of its horizontal covariance), not before this
-    # much valid flight since the start or a reset. In still air the estimate is noise around
+    # above twice its mean variance (the trace of its horizontal covariance), both over the ticks
+    # whose standard deviation is within wind_valid_std, not before this much of them since the
+    # start or a reset. In still air the estimate is noise around
     # zero and loses to "no wind" while its standard deviation is small. 0: that test off.
     wind_valid_tau: float = 60.0
     # m/s: airspeed_valid falls when the airspeed's standard deviation exceeds this (ours,
