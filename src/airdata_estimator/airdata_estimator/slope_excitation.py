@@ -30,9 +30,9 @@ K*C_Lalpha's published variance takes in quadrature the square of
 k = ``kclalpha_std_excitation``, alpha-bar the flight's mean alpha_wind and a0 =
 ``kclalpha_std_lift_angle``: S is the larger of the estimated slope and the slope of a line
 through the flight's operating point with its zero lift a0 below it (a slope that has collapsed
-toward zero, as on surveys in light air where alpha hardly varies, is then still given a width), and the term never
-exceeds S: beyond that the slope is simply not known. The estimate and the outputs are
-unchanged.
+toward zero, as on surveys in light air where alpha hardly varies, is then still given a
+width), and the term never exceeds S: beyond that the slope is simply not known. The estimate
+and the outputs are unchanged.
 """
 from __future__ import annotations
 
@@ -71,7 +71,7 @@ class AlphaExcitation:
     @property
     def ratio(self) -> float:
         """r: the rms stated error over alpha's standard deviation; inf where alpha has not
-        varied (fewer than two updates, or a constant alpha), NaN with nothing stated."""
+        varied (fewer than two updates, or a constant alpha); NaN before the first update."""
         if self._n == 0:
             return math.nan
         spread = math.sqrt(self._m2 / self._n)
@@ -83,7 +83,7 @@ class AlphaExcitation:
 def slope_std(kcl0: float, kclalpha: float, alpha_mean: float, ratio: float, k: float, lift_angle: float) -> float:
     """std_excitation of the module docstring, 1/(m rad) as K*C_Lalpha: 0 where ``k`` is 0 or
     nothing is known yet (a NaN ``ratio`` or ``alpha_mean``); ``lift_angle`` rad."""
-    if k <= 0.0 or not (math.isfinite(alpha_mean) and not math.isnan(ratio)):
+    if k <= 0.0 or math.isnan(alpha_mean) or math.isnan(ratio):
         return 0.0
     scale = max(abs(kclalpha), abs(kcl0 + kclalpha * alpha_mean) / lift_angle)
     return scale * min(1.0, k * ratio)
