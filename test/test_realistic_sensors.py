@@ -44,8 +44,8 @@ def test_the_fault_is_detected_and_airspeed_stays_usable(faulty_flight):
     here, 15 s, is that measurement with a margin, to catch a regression, not the target. The
     blocked pitot (frozen near the airspeed of the moment) is found by the frozen-reading check
     before its reading is 1 m/s off: 21-22 s after it froze on the training flights (seeds 20,
-    21, 23), 30.8 s on this one; the bound, 45 s, is that with a margin (a first guess of 30 s,
-    from the training flights, was 0.8 s short here)."""
+    21, 23), 32.3 s on this one (32.8 before the 12-s window of 2026-12-25); the bound, 45 s, is
+    that with a margin (a first guess of 30 s, from the training flights, was 0.8 s short here)."""
     kind, flight, est, m, out = faulty_flight
     f = m["pitot_fault"]
     assert f["false_alarms"] == 0 and f["detected_at_s"] is not None

@@ -301,11 +301,23 @@ class Settings:
     # 2 of 20 more than 5 s after (11.9, 8.0 s: gusts had put those readings 1 m/s off 4.9 and
     # 11.8 s after they froze), margin 3.3; 14 s: 3 of 20, margin 2.5; 20 s and 0.05: 3 of 20.
     # Then never chosen on: margin 2.35 (the 2026-12-17 check's 1.87), on ALFA 23 (132 s), no
-    # false fault.
+    # false fault. 2026-12-25: a 12-s window and 2.5 s (the run must take in three of the
+    # once-a-second ratios, not two). A sysid flight never chosen on (seed 936, 9.4 m/s of wind,
+    # W6 3.1) had a false frozen fault of 17 s: its held airspeed's slow motion (0.065 m/s) is
+    # the size of a frozen reading's noise floor over the window, and two successive ratios came
+    # out at 0. Over 108 healthy flights (the 78 of 2026-12-25's rule check, 30 new random
+    # ones): the lowest healthy ratio held over the hold time 1.95 times the threshold (before:
+    # 0.00 there and 1.05 on an Aerosonde sysid flight; 16 s with 2.5 s: 1.86). Blocked
+    # pitots injected offline into them (from 150 s every 20 s, 1122 that showed within 120
+    # s): found within 5 s of showing or before on 70 % (before 67 %; 16 s with 2.5 s: 65 %),
+    # median 3.5 s before (2.6); by this check alone, 4 of those 1122 not within 120 s (before
+    # none), three of them speed changes of calm sysid flights that the lift and innovation
+    # checks find 2-3 s after they show. On 36 flights with the full estimator (one random
+    # freeze each; 26 showed): within 5 s on 21 (20 before).
     pitot_frozen_ratio: float = 0.04
-    pitot_frozen_window: float = 16.0
+    pitot_frozen_window: float = 12.0
     pitot_frozen_min_motion: float = 0.2
-    pitot_frozen_time: float = 2.0
+    pitot_frozen_time: float = 2.5
     # ... and only where the reading does not explain the GNSS velocity along body x
     # (pitot_monitor.kinematic_misfit: the slow standard deviation of what a least-squares fit
     # of scale, offset and a steady horizontal wind over the same window leaves, m/s) by at

@@ -228,7 +228,7 @@ def _gusty(monitor, n, t0=0.0, frozen_at=None, noise=0.15, gust=1.0, seed=0):
 def test_a_frozen_reading_is_found_where_the_air_moves_and_cleared_when_it_moves_again():
     """The lift check is not armed here (its 120 s): FrozenCheck alone. A reading that follows
     the gust is healthy; one frozen at 40 s (it stays within 5 % of the airspeed: the lift check
-    would pass it) is declared faulty once the 16-s window holds mostly frozen samples, and
+    would pass it) is declared faulty once the 12-s window holds mostly frozen samples, and
     healthy again 10 s after the reading moves with the air again."""
     m = PitotMonitor(load_settings("default"))
     assert not _gusty(m, 400).any()
@@ -237,6 +237,34 @@ def test_a_frozen_reading_is_found_where_the_air_moves_and_cleared_when_it_moves
     assert m.status.startswith("frozen") and m.detections == 1
     back = _gusty(m, 400, t0=80.0)
     assert not back[-1] and m.detections == 1
+
+
+def _scripted_ratios(monitor, ratios, monkeypatch):
+    """The fault flag per 10 Hz tick where FrozenCheck's once-a-second ratio is scripted (the
+    air moving, the reading unexplained by the ground velocity): ``ratios`` one per second."""
+    per_tick = iter(np.repeat(ratios, 10))
+
+    def add(check, sample):
+        check.ratio, check.moving, check.explained = float(next(per_tick)), True, False
+    monkeypatch.setattr(pitot_monitor.FrozenCheck, "add", add)
+    return np.array([monitor.update(_sample(0.1 * i), None) for i in range(10 * len(ratios))])
+
+
+def test_a_frozen_reading_must_look_frozen_on_three_successive_ratios(monkeypatch):
+    """A healthy reading's slow standard deviation can come out at zero on two successive
+    once-a-second ratios by chance: its white noise's sampling error over the window is about
+    the size of a held airspeed's slow motion (a sysid flight never chosen on, seed 936, 9.4 m/s
+    of wind, W6 3.1: a false frozen fault of 17 s until 2026-12-25, when pitot_frozen_time was
+    2 s). At 2.5 s the run of low ratios must take in a third one: two leave the pitot healthy,
+    three declare it, 2.5 s after the first."""
+    low, high = 0.0, 0.5  # against pitot_frozen_ratio 0.04
+    assert not _scripted_ratios(PitotMonitor(load_settings("default")), [high, low, low, high, high], monkeypatch).any()
+    m = PitotMonitor(load_settings("default"))
+    flags = _scripted_ratios(m, [high, low, low, low, high], monkeypatch)
+    assert flags[-1] and int(np.argmax(flags)) == 10 + 24 and m.status.startswith("frozen")
+    # the same two low ratios with the hold of before (2 s) were a fault
+    old = PitotMonitor(load_settings("default", pitot_frozen_time=2.0))
+    assert _scripted_ratios(old, [high, low, low, high, high], monkeypatch).any()
 
 
 def test_body_z_acceleration_takes_out_turns_and_pull_ups_not_gusts():

@@ -1,5 +1,6 @@
 """The paper mission, closed loop, with 6 m/s wind from 90 deg and W6 = 6 m/s turbulence."""
 import csv
+import math
 
 import numpy as np
 import pytest
@@ -140,3 +141,19 @@ def test_survey_flies_its_lawnmower_legs_in_crosswind():
     assert np.max(np.abs(chi_err[turns])) < 2.0
     steps = np.diff(middles)
     assert np.all((steps > 150.0) & (steps < 350.0))
+
+
+@pytest.mark.parametrize("wind_from", [30.0, 330.0])
+def test_straight_flies_level_on_its_course_in_a_quartering_headwind(wind_from):
+    """9 m/s from 30 or 330 deg, no turbulence: from a nose-on start (until 2026-12-25) the X8
+    never came out of the first seconds' roll-yaw transient on these two (sideslip 57-60 deg,
+    full throttle, climbing; scenarios.py). Crabbed into the wind it holds course 0, 100 m and
+    the trim airspeed from 20 s on."""
+    sim = Simulator(load_airframe("x8"), get_scenario("straight"),
+                    SimConfig(wind=WindConfig(9.0, wind_from, 0.0), seed=1))
+    samples = sim.run(120.0)
+    late = [s for s in samples if s.t >= 20.0]
+    assert max(abs(math.degrees(s.beta)) for s in samples) < 5.0
+    assert max(abs(-s.position[2] - 100.0) for s in late) < 2.0
+    assert max(abs(math.degrees(wrap_angle(s.course))) for s in late) < 2.0
+    assert max(abs(s.airspeed - 18.0) for s in late) < 0.5

@@ -40,9 +40,17 @@ they separate the pitch-rate lift from the elevator lift and the angle of attack
 trimmed at 25 m/s, was flown at 12-18 m/s and hit the ground in the first circles.)
 
 480 s in all. It starts crabbed into the crosswind (``crab_start``): no start transient.
-``paper`` and ``straight`` keep their historical start, nose on the course: the published
-results include the transient that follows (and lean on its early excitation: with a
-crabbed start the paper scenario's MHE alpha_aero over 5 seeds was 0.49 instead of 0.39 deg).
+``paper`` keeps its historical start, nose on the course: the published results include the
+transient that follows (and lean on its early excitation: with a crabbed start the paper
+scenario's MHE alpha_aero over 5 seeds was 0.49 instead of 0.39 deg). ``straight`` started so
+until 2026-12-25, when it was found that the X8 does not always come out of that transient
+level at 100 m: in 3 of 48 steady winds (3-12 m/s from every 30 deg, no turbulence, 120 s)
+it went into a lasting roll-yaw oscillation, sideslip up to 57-60 deg, full throttle, climbing
+(6 m/s from 330 deg, 9 m/s from 30 and 330 deg; a 600-s flight in 9.2 m/s from 21 deg, seed
+476, climbed to 1.2 km at alpha up to 32 deg). Crabbed, none of the 48 did; ``paper`` from its
+nose-on start none either, nor the Aerosonde on ``straight`` from either start. Straight
+flights simulated before that date, and the numbers the notes quote from them, had the
+nose-on start.
 
 ``survey``: a mapping flight (lawnmower pattern), the mission small fixed-wing UAVs fly most:
 level at 100 m, straight legs of 60 s alternately north and south (course 0 and 180
@@ -140,6 +148,7 @@ SCENARIOS = {
     "straight": Scenario(
         name="straight", duration=120.0, start_altitude=100.0, start_course=0.0,
         phases=(Phase(0.0, 100.0, 0.0, 0.0, "level, course 0"),),
+        crab_start=True,  # nose on the course, the X8 departed in 3 of 48 steady winds (docstring)
     ),
     "sysid": Scenario(
         name="sysid", duration=480.0, start_altitude=100.0, start_course=0.0,
