@@ -305,11 +305,11 @@ class Settings:
     # once-a-second ratios, not two). A sysid flight never chosen on (seed 936, 9.4 m/s of wind,
     # W6 3.1) had a false frozen fault of 17 s: its held airspeed's slow motion (0.065 m/s) is
     # the size of a frozen reading's noise floor over the window, and two successive ratios came
-    # out at 0. Over 108 healthy flights (the 78 of 2026-12-25's rule check, 30 new random
-    # ones): the lowest healthy ratio held over the hold time 1.95 times the threshold (before:
-    # 0.00 there and 1.05 on an Aerosonde sysid flight; 16 s with 2.5 s: 1.86). Blocked
+    # out at 0. Over 108 healthy flights (70 of the earlier checks, 38 new random ones): the
+    # lowest healthy ratio held over the hold time 1.95 times the threshold (before:
+    # 0.00 there and 1.05 on an Aerosonde sysid flight; 16 s with three ratios: 1.86). Blocked
     # pitots injected offline into them (from 150 s every 20 s, 1122 that showed within 120
-    # s): found within 5 s of showing or before on 70 % (before 67 %; 16 s with 2.5 s: 65 %),
+    # s): found within 5 s of showing or before on 70 % (before 67 %; 16 s, 2.1 s: 65 %),
     # median 3.5 s before (2.6); by this check alone, 4 of those 1122 not within 120 s (before
     # none), three of them speed changes of calm sysid flights that the lift and innovation
     # checks find 2-3 s after they show. On 36 flights with the full estimator (one random
